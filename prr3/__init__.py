@@ -1,0 +1,57 @@
+"""prr3: the kinematics and conditioning of the planar 3-PRR parallel manipulator.
+
+Reproduces and checks *The Isoconditioning Loci of Planar Three-DOF Parallel
+Manipulators* (Chablat, Caro, Wenger, Angeles).
+
+Conventions (the paper leaves them unstated; they are contracts):
+
+* lengths in mm, angles in rad; O is the origin;
+* ``A_i = R (cos phi_i, sin phi_i)``, ``phi = (210, 330, 90)`` deg: A1 lower left,
+  A2 lower right, A3 top;
+* ``alpha_i`` is the unit vector from A_i to A_{i+1} (mod 3): the sliders run
+  along the sides of the base triangle, ``B_i = A_i + rho_i alpha_i``, rho_i unbounded;
+* ``C_i = P + r (cos(theta + phi_i), sin(theta + phi_i))``: at theta = 0 the
+  platform is the base triangle scaled by r/R; the isotropic pose is P = O,
+  theta = pi/3;
+* ``m_i = (c_i - b_i)^T alpha_i`` (eq. 8c); a working mode is the sign vector of
+  (m_1, m_2, m_3), numbered 1..8 as (+,+,+), (-,+,+), (+,-,+), (+,+,-),
+  (-,-,-), (+,-,-), (-,+,-), (-,-,+): mode k+4 is the sign reverse of mode k;
+* A as eq. (4a), B = diag(m_i) (4b), A_bar = A with column 3 divided by L (7),
+  K_bar = B^-1 A_bar, L = sqrt(2) r by default;
+* conditioning is reported as 1/kappa = sigma_min / sigma_max in [0, 1].
+"""
+from .conditioning import inverse_condition, inverse_condition_diag, inverse_condition_svd
+from .design import PAPER_DESIGN, PHI, Design
+from .isotropy import (
+    ISOTROPIC_THETA, CharacteristicLengthFit, IsotropySearch, characteristic_length,
+    fit_characteristic_length, gamma_angles, isotropic_pose, isotropy_search,
+)
+from .jacobians import InverseConditions, Jacobians, inverse_conditions, jacobians
+from .kinematics import MODES, InverseKinematics, check_mode, inverse_kinematics, mode_signs
+from .loci import Loci, PositionGrid, compute_loci, global_index, position_grid
+from .orientation import MATRICES, OrientationOptimum, best_over_theta, reachable_theta_arcs
+from .symmetry import SYMMETRIES, Symmetry, apply_symmetry, mode_of_signs, symmetry_between
+from .table1 import PAPER_TABLE1, Table1, table1
+from .singularities import (
+    Curves, constant_orientation_boundary, is_parallel_singular, is_serial_singular,
+    leg_axes_meeting_point, orientation_margin, parallel_singularity_curves, workspace_boundary,
+    workspace_margin,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Design", "PAPER_DESIGN", "PHI",
+    "MODES", "mode_signs", "check_mode", "InverseKinematics", "inverse_kinematics",
+    "Jacobians", "jacobians", "InverseConditions", "inverse_conditions",
+    "inverse_condition", "inverse_condition_diag", "inverse_condition_svd",
+    "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point", "orientation_margin",
+    "workspace_margin", "Curves", "workspace_boundary", "constant_orientation_boundary",
+    "parallel_singularity_curves",
+    "ISOTROPIC_THETA", "characteristic_length", "isotropic_pose", "gamma_angles",
+    "CharacteristicLengthFit", "fit_characteristic_length", "IsotropySearch", "isotropy_search",
+    "MATRICES", "OrientationOptimum", "best_over_theta", "reachable_theta_arcs",
+    "PositionGrid", "position_grid", "Loci", "compute_loci", "global_index",
+    "Symmetry", "SYMMETRIES", "apply_symmetry", "mode_of_signs", "symmetry_between",
+    "PAPER_TABLE1", "Table1", "table1",
+]

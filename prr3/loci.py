@@ -1,0 +1,147 @@
+"""Isoconditioning loci (section 3.6) and the global index (Table 1).
+
+The locus value at a position is the best 1/kappa over every reachable
+orientation (:func:`prr3.best_over_theta`); the global index of a matrix in a
+working mode is its mean over the positions of a grid that are reachable with
+at least one orientation.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .design import Design
+from .orientation import MATRICES, OrientationOptimum, best_over_theta
+
+__all__ = ["PositionGrid", "position_grid", "Loci", "compute_loci", "global_index"]
+
+
+@dataclass(frozen=True)
+class PositionGrid:
+    """A square grid of positions of P: x (nx,), y (ny,), mm, step in mm."""
+
+    x: np.ndarray
+    y: np.ndarray
+    step: float
+
+    @property
+    def shape(self):
+        return (self.y.size, self.x.size)
+
+    def mesh(self):
+        """(X, Y), each of shape (ny, nx)."""
+        return np.meshgrid(self.x, self.y)
+
+
+def position_grid(design: Design, step: float | None = None, n: int | None = None) -> PositionGrid:
+    """Grid covering the whole Cartesian workspace, nodes on integer multiples of ``step``.
+
+    Give either ``step`` (mm) or ``n`` (nodes per side); the half width is
+    R + r + l, which bounds the workspace.
+    """
+    w = design.R + design.r + design.l
+    if (step is None) == (n is None):
+        raise ValueError("give exactly one of step (mm) or n (nodes per side)")
+    if step is not None:
+        step = float(step)
+        if not math.isfinite(step) or step <= 0:
+            raise ValueError(f"step must be a positive finite grid spacing in mm, got {step!r}")
+        k = int(math.ceil(w / step))
+        if 2 * k + 1 > 20001:
+            raise ValueError(f"step={step} mm gives more than 20001 nodes per side; use step >= {2 * w / 20000:.3g}")
+        x = step * np.arange(-k, k + 1, dtype=float)
+        return PositionGrid(x=x, y=x.copy(), step=step)
+    if int(n) != n or n < 3 or n > 20001:
+        raise ValueError(f"n must be an integer number of nodes per side in 3..20001, got {n!r}")
+    x = np.linspace(-w, w, int(n))
+    return PositionGrid(x=x, y=x.copy(), step=float(x[1] - x[0]))
+
+
+@dataclass(frozen=True)
+class Loci:
+    """Best-over-theta 1/kappa on a position grid.
+
+    Attributes
+    ----------
+    design : Design
+    grid : PositionGrid
+    optimum : OrientationOptimum   arrays of shape (ny, nx, n_modes, 3).
+    """
+
+    design: Design
+    grid: PositionGrid
+    optimum: OrientationOptimum
+
+    @property
+    def modes(self):
+        return self.optimum.modes
+
+    @property
+    def reachable(self) -> np.ndarray:
+        return self.optimum.reachable
+
+    def value(self, matrix: str, mode: int) -> np.ndarray:
+        """Best 1/kappa map of ``matrix`` in ``mode``, shape (ny, nx); NaN outside the workspace."""
+        return self.optimum.value(matrix, mode)
+
+    def argbest(self, matrix: str, mode: int) -> np.ndarray:
+        return self.optimum.argbest(matrix, mode)
+
+    def mean(self, matrix: str, mode: int) -> float:
+        """Global index: mean of the locus value over reachable grid positions."""
+        return float(np.nanmean(self.value(matrix, mode)))
+
+    def save_npz(self, path) -> None:
+        """Write x, y, reachable, and for every mode and matrix the best value and arg-best theta."""
+        data = {"x": self.grid.x, "y": self.grid.y, "reachable": self.reachable,
+                "modes": np.array(self.modes), "R": self.design.R, "r": self.design.r,
+                "l": self.design.l, "L": self.design.L, "method": self.optimum.method,
+                "n_theta": self.optimum.n_theta}
+        for mode in self.modes:
+            for name in MATRICES:
+                data[f"best_{name}_mode{mode}"] = self.value(name, mode)
+                data[f"theta_{name}_mode{mode}"] = self.argbest(name, mode)
+        np.savez_compressed(path, **data)
+
+
+def compute_loci(design: Design, grid: PositionGrid | None = None, modes=(1, 2), n_theta: int = 360,
+                 method: str = "exact", progress: bool = False, step: float = 5.0) -> Loci:
+    """Isoconditioning loci of A_bar, B and K_bar on a grid (default: 5 mm over the workspace).
+
+    Parameters
+    ----------
+    progress : bool
+        Print a progress bar on stderr (rows done, elapsed and remaining time).
+    """
+    if grid is None:
+        grid = position_grid(design, step=step)
+    X, Y = grid.mesh()
+    ny = X.shape[0]
+    chunks = np.array_split(np.arange(ny), max(1, min(ny, 50)))
+    parts = []
+    t0 = time.perf_counter()
+    for c, rows in enumerate(chunks):
+        parts.append(best_over_theta(design, X[rows], Y[rows], modes=modes, n_theta=n_theta, method=method))
+        if progress:
+            done = (c + 1) / len(chunks)
+            el = time.perf_counter() - t0
+            bar = "#" * int(30 * done)
+            print(f"\rloci [{bar:<30}] {100 * done:5.1f}%  {el:6.1f}s elapsed, ~{el / done - el:5.1f}s left",
+                  end="", file=sys.stderr, flush=True)
+    if progress:
+        print(file=sys.stderr)
+    p0 = parts[0]
+    opt = OrientationOptimum(
+        modes=p0.modes, best=np.concatenate([p.best for p in parts]),
+        theta=np.concatenate([p.theta for p in parts]), at_edge=np.concatenate([p.at_edge for p in parts]),
+        reachable=np.concatenate([p.reachable for p in parts]), method=method, n_theta=p0.n_theta)
+    return Loci(design=design, grid=grid, optimum=opt)
+
+
+def global_index(loci: Loci) -> dict:
+    """Table-1 style global index: ``{mode: {matrix: mean 1/kappa}}`` over reachable positions."""
+    return {m: {name: loci.mean(name, m) for name in MATRICES} for m in loci.modes}

@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+import prr3
+
+
+@pytest.fixture
+def design():
+    return prr3.Design(200.0, 100.0, 200.0)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261214)
+
+
+def random_reachable_poses(design, rng, n, mode, spread=120.0):
+    """n random reachable poses (x, y, theta) in a mode, drawn near O."""
+    out = []
+    while len(out) < n:
+        x, y = rng.uniform(-spread, spread, 2)
+        t = rng.uniform(-np.pi, np.pi)
+        ik = prr3.inverse_kinematics(design, x, y, t, mode)
+        if ik.reachable and np.all(np.abs(ik.m) > 0.05 * design.l):
+            out.append((x, y, t))
+    return np.array(out)
