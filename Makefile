@@ -10,15 +10,15 @@ STAMP  := $(VENV)/.installed
 $(STAMP): requirements.txt pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e . \
-	  || $(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
+	@# make this checkout importable from the venv (and its Jupyter kernel) without a build step
+	$(PY) -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'prr3-checkout.pth').write_text(str(pathlib.Path.cwd()) + '\\n')"
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	@touch $(STAMP)
 
 venv: $(STAMP)
 
 test: $(STAMP)
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q --nbval tests notebooks
 
 reproduce: $(STAMP)
 	$(PY) -m prr3 reproduce

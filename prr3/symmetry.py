@@ -72,7 +72,9 @@ def apply_symmetry(sym: Symmetry, x, y, theta, mode):
     x, y = c * x - sn * y, sn * x + c * y
     s = np.roll(s, sym.k, axis=-1)
     perm = (perm + sym.k) % 3
-    return x, y, theta, mode_of_signs(s), perm
+    m2 = mode_of_signs(s)
+    shape = np.broadcast_shapes(x.shape, y.shape, theta.shape, np.shape(m2))
+    return x, y, theta, np.broadcast_to(m2, shape).copy(), perm
 
 
 def symmetry_between(mode_from: int, mode_to: int) -> Symmetry | None:

@@ -1,0 +1,178 @@
+"""Figures: the manipulator drawn at a pose, isoconditioning maps, deterministic files.
+
+All drawing functions take a matplotlib ``Axes`` and return what they drew;
+:func:`save_figure` writes PNG (200 dpi) and PDF files atomically (temporary
+file, then rename) with no dates or version strings in their metadata, so that
+two runs give byte-identical files.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .design import Design
+from .kinematics import inverse_kinematics, mode_signs
+
+__all__ = ["use_deterministic_style", "save_figure", "draw_manipulator", "draw_base",
+           "plot_loci", "LEVELS", "sign_label"]
+
+#: Default contour levels of 1/kappa for the isoconditioning maps.
+LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
+
+_METADATA = {
+    "png": {"Software": None},
+    "pdf": {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None},
+    "svg": {"Creator": None, "Date": None},
+}
+
+
+def use_deterministic_style() -> None:
+    """matplotlib settings for reproducible output (Agg-safe fonts, fixed svg hash salt)."""
+    import matplotlib as mpl
+    mpl.rcParams.update({
+        "svg.hashsalt": "prr3",
+        "svg.fonttype": "none",
+        "pdf.fonttype": 42,
+        "figure.dpi": 100,
+        "savefig.dpi": 200,
+        "font.size": 9,
+        "axes.titlesize": 10,
+        "image.cmap": "viridis",
+    })
+
+
+def save_figure(fig, name: str, out_dir, formats=("png", "pdf"), dpi: int = 200) -> list:
+    """Write ``fig`` as ``out_dir/name.<fmt>`` for each format, atomically; return the paths.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    name : str     file stem, e.g. ``"fig6_loci_A_bar"``.
+    out_dir : path-like   created if missing.
+    formats : sequence of {"png", "pdf", "svg"}
+    dpi : int      raster resolution (>= 150).
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for fmt in formats:
+        if fmt not in _METADATA:
+            raise ValueError(f"format must be one of {sorted(_METADATA)}, got {fmt!r}")
+        final = out / f"{name}.{fmt}"
+        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=f".{fmt}", dir=out)
+        os.close(fd)
+        try:
+            fig.savefig(tmp, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
+            os.replace(tmp, final)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        paths.append(final)
+    return paths
+
+
+def sign_label(mode: int) -> str:
+    """'+-+' style label of a working mode's sign vector."""
+    return "".join("+" if s > 0 else "\u2212" for s in mode_signs(mode))
+
+
+def draw_base(ax, design: Design, labels: bool = True, color="0.35", extend: float = 0.0):
+    """The base triangle: its sides are the sliders' lines; A_i and O marked."""
+    A = design.A
+    arts = []
+    for i in range(3):
+        a, b = A[i], A[(i + 1) % 3]
+        d = (b - a) / np.linalg.norm(b - a)
+        p0, p1 = a - extend * d, b + extend * d
+        arts += ax.plot([p0[0], p1[0]], [p0[1], p1[1]], color=color, lw=1.0, ls="-", zorder=1)
+    arts += ax.plot(A[:, 0], A[:, 1], "s", color=color, ms=4, zorder=2)
+    arts += ax.plot([0], [0], "+", color="k", ms=6, zorder=2)
+    if labels:
+        for i in range(3):
+            off = A[i] / np.linalg.norm(A[i]) * 14
+            arts.append(ax.annotate(f"$A_{i + 1}$", A[i] + off, ha="center", va="center", fontsize=9))
+        arts.append(ax.annotate("$O$", (4, -12), fontsize=9))
+    return arts
+
+
+def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode: int,
+                     labels: bool = True, color="C0", leg_color="C3", extend: float = 0.0,
+                     title: str | None = None):
+    """Draw the 3-PRR manipulator at one pose: base and sliders, B_i, legs B_iC_i, platform, P.
+
+    An unreachable pose is not drawn: the base is drawn and the axes say so in words.
+
+    Returns
+    -------
+    bool
+        Whether the pose is reachable (and was drawn).
+    """
+    ik = inverse_kinematics(design, float(x), float(y), float(theta), int(mode))
+    draw_base(ax, design, labels=labels, extend=extend)
+    ax.set_aspect("equal")
+    if title is not None:
+        ax.set_title(title)
+    if not bool(ik.reachable):
+        ax.text(0.5, 0.5, "pose not reachable:\nsome $C_i$ is farther than $l$\nfrom its slider",
+                transform=ax.transAxes, ha="center", va="center", color="C3", fontsize=10,
+                bbox=dict(boxstyle="round", fc="white", ec="C3"))
+        return False
+    A, B, C, P = design.A, ik.B, ik.C, np.array([x, y])
+    for i in range(3):
+        # the slider: from A_i to B_i along alpha_i (thick), the leg B_i C_i
+        ax.plot([A[i, 0], B[i, 0]], [A[i, 1], B[i, 1]], color="0.6", lw=3.0, solid_capstyle="butt",
+                alpha=0.6, zorder=1)
+        ax.plot([B[i, 0], C[i, 0]], [B[i, 1], C[i, 1]], color=leg_color, lw=1.8, zorder=3)
+    tri = np.vstack([C, C[:1]])
+    ax.fill(C[:, 0], C[:, 1], color=color, alpha=0.25, zorder=2)
+    ax.plot(tri[:, 0], tri[:, 1], color=color, lw=1.5, zorder=3)
+    ax.plot(B[:, 0], B[:, 1], "o", color=leg_color, ms=4, zorder=4)
+    ax.plot(C[:, 0], C[:, 1], "o", mfc="white", mec=color, ms=4, zorder=4)
+    ax.plot([x], [y], "*", color="k", ms=7, zorder=5)
+    if labels:
+        for i in range(3):
+            ax.annotate(f"$B_{i + 1}$", B[i], xytext=(5, -10), textcoords="offset points", fontsize=9,
+                        color=leg_color)
+            ax.annotate(f"$C_{i + 1}$", C[i], xytext=(4, 4), textcoords="offset points", fontsize=9,
+                        color=color)
+        ax.annotate("$P$", P, xytext=(5, 3), textcoords="offset points", fontsize=9)
+    pts = np.vstack([A, B, C])
+    pad = 0.12 * np.ptp(pts, axis=0).max() + 10
+    ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
+    ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+    return True
+
+
+def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
+              base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f"):
+    """Isoconditioning map of ``matrix`` in ``mode``: filled 1/kappa, labelled level lines,
+    the workspace boundary (edge of the reachable grid) and the base triangle.
+
+    Parameters
+    ----------
+    loci : prr3.Loci
+    matrix : {"A_bar", "B", "K_bar"}
+    """
+    X, Y = loci.grid.mesh()
+    Z = loci.value(matrix, mode)
+    Zm = np.ma.masked_invalid(Z)
+    cf = ax.contourf(X, Y, Zm, levels=np.linspace(0, 1, 21), cmap=cmap, vmin=0, vmax=1)
+    cs = ax.contour(X, Y, Zm, levels=list(levels), colors="k", linewidths=0.6)
+    ax.clabel(cs, fmt=fmt, fontsize=7, inline=True)
+    if boundary:
+        ax.contour(X, Y, loci.reachable.astype(float), levels=[0.5], colors="0.2", linewidths=1.2)
+    if base:
+        draw_base(ax, loci.design, labels=False, color="w")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    if title is not None:
+        ax.set_title(title)
+    if colorbar:
+        ax.figure.colorbar(cf, ax=ax, shrink=0.85, label="best $1/\\kappa$ over $\\theta$",
+                           ticks=np.linspace(0, 1, 6))
+    return cf, cs
