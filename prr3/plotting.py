@@ -17,7 +17,7 @@ from .design import Design
 from .kinematics import inverse_kinematics, mode_signs
 
 __all__ = ["use_deterministic_style", "save_figure", "draw_manipulator", "draw_base",
-           "plot_loci", "LEVELS", "sign_label"]
+           "draw_leg_axes", "draw_right_angle", "plot_loci", "LEVELS", "sign_label"]
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
@@ -101,8 +101,19 @@ def draw_base(ax, design: Design, labels: bool = True, color="0.35", extend: flo
 
 def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode: int,
                      labels: bool = True, color="C0", leg_color="C3", extend: float = 0.0,
-                     title: str | None = None):
+                     title: str | None = None, *, parts: bool = False):
     """Draw the 3-PRR manipulator at one pose: base and sliders, B_i, legs B_iC_i, platform, P.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    design : Design
+    x, y : float     P, mm.     theta : float   orientation, rad.     mode : int  working mode 1..8.
+    labels : bool    label the points A_i, O, B_i, C_i and P.
+    color, leg_color : platform and leg colours.
+    extend : float   extend the base sides (the sliders' lines) beyond A_i by this much, mm.
+    title : str, optional
+    parts : bool     also name the parts: slider i (with rho_i) and leg i (length l).
 
     An unreachable pose is not drawn: the base is drawn and the axes say so in words.
 
@@ -140,11 +151,80 @@ def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode:
             ax.annotate(f"$C_{i + 1}$", C[i], xytext=(4, 4), textcoords="offset points", fontsize=9,
                         color=color)
         ax.annotate("$P$", P, xytext=(5, 3), textcoords="offset points", fontsize=9)
+    if parts:
+        box = dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8)
+        for i in range(3):
+            # slider i runs on rail i (side A_i A_{i+1}): label the rail outside the base, clear of
+            # its middle (where C_i tends to be)
+            mid = 0.4 * A[i] + 0.6 * A[(i + 1) % 3]
+            ax.annotate(f"rail {i + 1}: slider $B_{i + 1}$, $\\rho_{i + 1}$", mid - 14 * design.normal[i],
+                        ha="center", va="center", fontsize=7.5, color="0.3",
+                        rotation=_text_angle(design.alpha[i]), bbox=box, zorder=6)
+            # leg i: label nearer C_i than B_i (clear of the rail), on the side of the leg towards O
+            lv = C[i] - B[i]
+            at = 0.4 * B[i] + 0.6 * C[i]
+            nrm = np.array([-lv[1], lv[0]]) / np.linalg.norm(lv)
+            if np.dot(nrm, -at) < 0:
+                nrm = -nrm
+            ax.annotate(f"leg {i + 1} ($l$)", at + 11 * nrm, ha="center", va="center",
+                        fontsize=7.5, color=leg_color, rotation=_text_angle(lv), bbox=box, zorder=6)
     pts = np.vstack([A, B, C])
     pad = 0.12 * np.ptp(pts, axis=0).max() + 10
     ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
     ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
     return True
+
+
+def _text_angle(v) -> float:
+    """Angle (deg) of direction v for a text label, kept readable (in (-90, 90])."""
+    a = float(np.degrees(np.arctan2(v[1], v[0])))
+    if a > 90.0:
+        a -= 180.0
+    elif a <= -90.0:
+        a += 180.0
+    return a
+
+
+def draw_leg_axes(ax, design: Design, x: float, y: float, theta: float, mode: int,
+                  half_length: float | None = None, color="C3", ls=":", lw=1.0):
+    """Draw the three leg axes (the lines through B_i and C_i), extended both ways.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    design : Design
+    x, y, theta, mode : the pose (mm, mm, rad) and working mode.
+    half_length : float, optional
+        How far each line runs on either side of C_i, mm (default 3 (R + r + l)).
+
+    Returns
+    -------
+    list of Line2D
+        One line per leg; empty if the pose is not reachable.
+    """
+    ik = inverse_kinematics(design, float(x), float(y), float(theta), int(mode))
+    if not bool(ik.reachable):
+        return []
+    if half_length is None:
+        half_length = 3.0 * (design.R + design.r + design.l)
+    lines = []
+    for i in range(3):
+        u = ik.l_vec[i] / np.linalg.norm(ik.l_vec[i])
+        p0, p1 = ik.C[i] - half_length * u, ik.C[i] + half_length * u
+        lines += ax.plot([p0[0], p1[0]], [p0[1], p1[1]], color=color, ls=ls, lw=lw, zorder=1.5)
+    return lines
+
+
+def draw_right_angle(ax, corner, u, v, size: float = 10.0, color="k", lw=0.8):
+    """Mark a right angle at ``corner`` between directions ``u`` and ``v`` (2-vectors; mm).
+
+    Returns the Line2D of the small square's two outer sides.
+    """
+    corner = np.asarray(corner, dtype=float)
+    u = np.asarray(u, dtype=float) / np.linalg.norm(u)
+    v = np.asarray(v, dtype=float) / np.linalg.norm(v)
+    pts = np.array([corner + size * u, corner + size * (u + v), corner + size * v])
+    return ax.plot(pts[:, 0], pts[:, 1], color=color, lw=lw, zorder=5)[0]
 
 
 def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
