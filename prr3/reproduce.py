@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 __all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "notebooks", "notebook_parameters",
-           "check_parameters", "clean_notebook", "reproduce"]
+           "check_parameters", "coalesce_streams", "clean_notebook", "reproduce"]
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -102,13 +102,33 @@ def check_parameters(pairs, nbs) -> dict:
     return out
 
 
+def coalesce_streams(outputs) -> list:
+    """Merge consecutive stream outputs of the same stream (stdout/stderr) into one.
+
+    The kernel flushes stdout on a timer, so where one cell's printed text is cut
+    into separate outputs depends on timing; merging makes the file deterministic
+    (nbval merges them the same way before comparing).
+    """
+    merged = []
+    for out in outputs:
+        if (out.get("output_type") == "stream" and merged
+                and merged[-1].get("output_type") == "stream" and merged[-1].get("name") == out.get("name")):
+            prev = merged[-1]
+            prev["text"] = "".join(prev["text"]) + "".join(out["text"])
+        else:
+            merged.append(out)
+    return merged
+
+
 def clean_notebook(nb):
-    """Strip volatile metadata (papermill timestamps, paths, durations; execution times)."""
+    """Strip volatile metadata (papermill timestamps, paths, durations; execution times)
+    and merge split stream outputs (see :func:`coalesce_streams`)."""
     nb.metadata.pop("papermill", None)
     for cell in nb.cells:
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)
         if cell.cell_type == "code":
+            cell["outputs"] = coalesce_streams(cell.get("outputs", []))
             for out in cell.get("outputs", []):
                 out.get("metadata", {}).pop("papermill", None)
     return nb
