@@ -15,6 +15,7 @@ def test_clean_notebook_is_independent_of_stream_chunking():
     def nb_with(chunks):
         nb = new_notebook()
         cell = new_code_cell("print(1)")
+        cell.id = "c0"
         cell.outputs = [new_output("stream", name="stdout", text=t) for t in chunks]
         cell.metadata["execution"] = {"iopub.status.busy": "2026-01-01T00:00:00"}
         nb.cells = [cell]
