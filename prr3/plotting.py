@@ -17,7 +17,7 @@ from .design import Design
 from .kinematics import inverse_kinematics, mode_signs
 
 __all__ = ["use_deterministic_style", "save_figure", "draw_manipulator", "draw_base",
-           "plot_loci", "LEVELS", "sign_label"]
+           "plot_loci", "plot_region", "LEVELS", "sign_label"]
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
@@ -148,7 +148,8 @@ def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode:
 
 
 def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
-              base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f"):
+              base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f",
+              mark_best: bool = False):
     """Isoconditioning map of ``matrix`` in ``mode``: filled 1/kappa, labelled level lines,
     the workspace boundary (edge of the reachable grid) and the base triangle.
 
@@ -156,6 +157,15 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
     ----------
     loci : prr3.Loci
     matrix : {"A_bar", "B", "K_bar"}
+    mode : int      working mode, one of ``loci.modes``.
+    levels : sequence of float   labelled level lines of 1/kappa.
+    mark_best : bool
+        Mark the grid position with the largest value (the first one in row-major
+        order if several tie) with a white star.
+
+    Returns
+    -------
+    (QuadContourSet, QuadContourSet)   the filled map and the level lines.
     """
     X, Y = loci.grid.mesh()
     Z = loci.value(matrix, mode)
@@ -167,6 +177,9 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
         ax.contour(X, Y, loci.reachable.astype(float), levels=[0.5], colors="0.2", linewidths=1.2)
     if base:
         draw_base(ax, loci.design, labels=False, color="w")
+    if mark_best and np.isfinite(Z).any():
+        k = int(np.nanargmax(Z))
+        ax.plot([X.flat[k]], [Y.flat[k]], "*", color="w", mec="k", mew=0.6, ms=10, zorder=5)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
@@ -176,3 +189,40 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
         ax.figure.colorbar(cf, ax=ax, shrink=0.85, label="best $1/\\kappa$ over $\\theta$",
                            ticks=np.linspace(0, 1, 6))
     return cf, cs
+
+
+def plot_region(ax, loci, mask, color="C3", label: str | None = None, boundary: bool = True,
+                base: bool = True):
+    """Shade the grid positions where ``mask`` is True (e.g. where an optimum is at an arc end).
+
+    Parameters
+    ----------
+    loci : prr3.Loci        gives the grid, the workspace and the design.
+    mask : ndarray of bool, shape ``loci.grid.shape``
+    color : matplotlib colour of the shaded cells.
+    label : str, optional   legend entry for the shaded region.
+
+    Returns
+    -------
+    matplotlib.collections.QuadMesh
+    """
+    mask = np.asarray(mask, dtype=bool)
+    if mask.shape != loci.grid.shape:
+        raise ValueError(f"mask must have the grid's shape {loci.grid.shape}, got {mask.shape}")
+    import matplotlib.colors as mcolors
+    X, Y = loci.grid.mesh()
+    inside = np.where(loci.reachable, 0.0, np.nan)
+    inside[mask & loci.reachable] = 1.0
+    cmap = mcolors.ListedColormap(["0.92", color])
+    qm = ax.pcolormesh(X, Y, np.ma.masked_invalid(inside), cmap=cmap, vmin=0, vmax=1, shading="nearest")
+    if boundary:
+        ax.contour(X, Y, loci.reachable.astype(float), levels=[0.5], colors="0.2", linewidths=1.2)
+    if base:
+        draw_base(ax, loci.design, labels=False, color="0.35")
+    if label is not None:
+        import matplotlib.patches as mpatches
+        ax.legend(handles=[mpatches.Patch(color=color, label=label)], loc="upper right", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return qm

@@ -18,7 +18,10 @@ from __future__ import annotations
 
 import csv
 import io
+import os
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 from .design import PAPER_DESIGN, Design
 from .loci import compute_loci, position_grid
@@ -73,6 +76,35 @@ class Table1:
                      f"exact: exact optimum over theta ({self.exact_n_theta} coarse samples, refined), "
                      f"{self.exact_step:g} mm grid; both average over positions reachable with some theta.")
         return "\n".join(lines) + "\n"
+
+    def write(self, out_dir, stem: str = "table1") -> list:
+        """Write ``out_dir/<stem>.csv`` (:meth:`csv`) and ``out_dir/<stem>.md`` (:meth:`markdown`).
+
+        Each file is written atomically (a temporary file in ``out_dir``, then
+        ``os.replace``), so a reader never sees a half-written table.
+        ``out_dir`` is created if missing.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The two paths written, csv first.
+        """
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = []
+        for ext, text in (("csv", self.csv()), ("md", self.markdown())):
+            final = out / f"{stem}.{ext}"
+            fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=f".{ext}", dir=out)
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+                    f.write(text)
+                os.replace(tmp, final)
+            except BaseException:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+                raise
+            paths.append(final)
+        return paths
 
 
 def table1(design: Design = PAPER_DESIGN, step: float = PROTOCOL_STEP, exact_step: float = 2.5,

@@ -1,0 +1,46 @@
+"""Loci drawing helpers: plot_loci (mark_best) and plot_region."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import prr3  # noqa: E402
+from prr3.plotting import plot_loci, plot_region  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def loci():
+    return prr3.compute_loci(prr3.PAPER_DESIGN, step=40.0, n_theta=36)
+
+
+def test_plot_loci_marks_the_best_position(loci):
+    fig, ax = plt.subplots()
+    n0 = len(ax.lines)
+    plot_loci(ax, loci, "A_bar", 1, colorbar=False, mark_best=True, base=False)
+    star = ax.lines[n0:][-1]
+    Z = loci.value("A_bar", 1)
+    X, Y = loci.grid.mesh()
+    k = int(np.nanargmax(Z))
+    assert star.get_marker() == "*"
+    assert (star.get_xdata()[0], star.get_ydata()[0]) == (X.flat[k], Y.flat[k])
+    plt.close(fig)
+
+
+def test_plot_region_shades_only_reachable_masked_cells(loci):
+    fig, ax = plt.subplots()
+    mask = np.ones(loci.grid.shape, dtype=bool)
+    qm = plot_region(ax, loci, mask, label="all")
+    arr = qm.get_array()
+    assert np.ma.count(arr) == int(loci.reachable.sum())  # unreachable cells are left blank
+    assert np.all(np.asarray(arr[~np.ma.getmaskarray(arr)]) == 1.0)
+    assert ax.get_legend() is not None
+    plt.close(fig)
+
+
+def test_plot_region_rejects_a_mask_of_the_wrong_shape(loci):
+    fig, ax = plt.subplots()
+    with pytest.raises(ValueError, match="shape"):
+        plot_region(ax, loci, np.ones((3, 3), dtype=bool))
+    plt.close(fig)
