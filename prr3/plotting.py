@@ -17,7 +17,7 @@ from .design import Design
 from .kinematics import inverse_kinematics, mode_signs
 
 __all__ = ["use_deterministic_style", "save_figure", "draw_manipulator", "draw_base",
-           "plot_loci", "plot_region", "LEVELS", "sign_label"]
+           "plot_loci", "plot_region", "loci_figure", "LEVELS", "sign_label"]
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
@@ -147,11 +147,24 @@ def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode:
     return True
 
 
+def _zoom_to_workspace(ax, loci, pad: float = 0.06):
+    """Axis limits: the reachable grid positions' bounding box, padded by ``pad`` of its size."""
+    X, Y = loci.grid.mesh()
+    if not loci.reachable.any():
+        return
+    xs, ys = X[loci.reachable], Y[loci.reachable]
+    w = max(np.ptp(xs), np.ptp(ys), loci.grid.step)
+    m = pad * w + loci.grid.step
+    ax.set_xlim(xs.min() - m, xs.max() + m)
+    ax.set_ylim(ys.min() - m, ys.max() + m)
+
+
 def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
               base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f",
               mark_best: bool = False):
     """Isoconditioning map of ``matrix`` in ``mode``: filled 1/kappa, labelled level lines,
-    the workspace boundary (edge of the reachable grid) and the base triangle.
+    the workspace boundary (edge of the reachable grid) and the base triangle; the axes are
+    zoomed onto the workspace.
 
     Parameters
     ----------
@@ -180,6 +193,7 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
     if mark_best and np.isfinite(Z).any():
         k = int(np.nanargmax(Z))
         ax.plot([X.flat[k]], [Y.flat[k]], "*", color="w", mec="k", mew=0.6, ms=10, zorder=5)
+    _zoom_to_workspace(ax, loci)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
@@ -222,7 +236,48 @@ def plot_region(ax, loci, mask, color="C3", label: str | None = None, boundary: 
     if label is not None:
         import matplotlib.patches as mpatches
         ax.legend(handles=[mpatches.Patch(color=color, label=label)], loc="upper right", fontsize=8)
+    _zoom_to_workspace(ax, loci)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     return qm
+
+
+def loci_figure(loci, matrix: str, modes=(1, 2), levels=LEVELS, title: str | None = None,
+                mark_best: bool = True, panel_size: float = 4.2):
+    """One panel per working mode of the isoconditioning map of ``matrix``, sharing a colour bar.
+
+    Parameters
+    ----------
+    loci : prr3.Loci            must contain every mode of ``modes``.
+    matrix : {"A_bar", "B", "K_bar"}
+    modes : sequence of int     one panel each, left to right.
+    levels : sequence of float  labelled level lines of 1/kappa.
+    title : str, optional       figure title (suptitle).
+    mark_best : bool            star the best grid position of each panel.
+    panel_size : float          panel width in inches.
+
+    Returns
+    -------
+    (Figure, ndarray of Axes)
+    """
+    import matplotlib.pyplot as plt
+    modes = tuple(int(m) for m in modes)
+    missing = [m for m in modes if m not in loci.modes]
+    if missing:
+        raise ValueError(f"modes {missing} are not in the loci (computed for {loci.modes})")
+    fig, axes = plt.subplots(1, len(modes), figsize=(panel_size * len(modes) + 1.0, panel_size + 0.4),
+                             sharex=True, sharey=True, squeeze=False, layout="constrained")
+    axes = axes[0]
+    cf = None
+    names = {"A_bar": "$\\bar{\\mathbf{A}}$", "B": "$\\mathbf{B}$", "K_bar": "$\\bar{\\mathbf{K}}$"}
+    for ax, mode in zip(axes, modes):
+        cf, _ = plot_loci(ax, loci, matrix, mode, levels=levels, colorbar=False, mark_best=mark_best,
+                          title=f"working mode {mode} ({sign_label(mode)})")
+    for ax in axes[1:]:
+        ax.set_ylabel("")
+    fig.colorbar(cf, ax=list(axes), shrink=0.9, label=f"best $1/\\kappa$({names.get(matrix, matrix)}) over $\\theta$",
+                 ticks=np.linspace(0, 1, 6))
+    if title is not None:
+        fig.suptitle(title)
+    return fig, axes

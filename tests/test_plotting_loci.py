@@ -44,3 +44,13 @@ def test_plot_region_rejects_a_mask_of_the_wrong_shape(loci):
     with pytest.raises(ValueError, match="shape"):
         plot_region(ax, loci, np.ones((3, 3), dtype=bool))
     plt.close(fig)
+
+
+def test_loci_figure_has_one_panel_per_mode(loci):
+    from prr3.plotting import loci_figure
+    fig, axes = loci_figure(loci, "K_bar", modes=(1, 2), title="K")
+    assert len(axes) == 2
+    assert [a.get_title() for a in axes] == ["working mode 1 (+++)", "working mode 2 (\u2212++)"]
+    plt.close(fig)
+    with pytest.raises(ValueError, match="modes"):
+        loci_figure(loci, "K_bar", modes=(3,))
