@@ -1,0 +1,97 @@
+"""The command line: JSON shapes, reference values, exit statuses, one-line errors."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args):
+    p = subprocess.run([sys.executable, "-m", "prr3", *args], capture_output=True, text=True, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_pose_with_theta_reference_values():
+    rc, out, err = run("pose", "--x", "50", "--y", "20", "--theta", "0.3", "--mode", "1", "--json")
+    assert rc == 0, err
+    d = json.loads(out)
+    assert set(d) == {"reachable", "rho", "m", "det_A", "inverse_condition"}
+    assert d["reachable"] is True
+    assert d["rho"] == pytest.approx([-39.239145, -100.647994, -127.880166], abs=5e-7)
+    assert d["det_A"] == pytest.approx(1.233889e9, rel=5e-7)
+    ic = d["inverse_condition"]
+    assert set(ic) == {"A_bar", "B", "K_bar"}
+    assert (ic["A_bar"], ic["B"], ic["K_bar"]) == pytest.approx((0.529280, 0.962622, 0.531992), abs=5e-7)
+    rc, out, _ = run("pose", "--x", "50", "--y", "20", "--theta", "0.3", "--mode", "2", "--json")
+    d = json.loads(out)
+    assert d["rho"][0] == pytest.approx(349.732193, abs=5e-7)
+    assert d["det_A"] == pytest.approx(-1.374937e9, rel=5e-7)
+    rc, out, _ = run("pose", "--x", "0", "--y", "0", "--theta", "0", "--mode", "1", "--json")
+    d = json.loads(out)
+    assert d["rho"] == pytest.approx([-107.046627] * 3, abs=5e-7)
+    assert d["inverse_condition"]["A_bar"] == pytest.approx(0.267617, abs=5e-7)
+    assert d["inverse_condition"]["B"] == pytest.approx(1.0)
+
+
+def test_pose_best_over_theta():
+    rc, out, err = run("pose", "--x", "0", "--y", "0", "--mode", "1", "--json")
+    assert rc == 0, err
+    d = json.loads(out)
+    assert set(d) == {"reachable", "inverse_condition", "theta"}
+    assert d["inverse_condition"]["A_bar"] == pytest.approx(1.0, abs=1e-9)
+    assert d["inverse_condition"]["K_bar"] == pytest.approx(1.0, abs=1e-9)
+    assert d["theta"]["A_bar"] == pytest.approx(1.0471975511965976, abs=1e-6)
+
+
+def test_pose_text_output():
+    rc, out, _ = run("pose", "--x", "50", "--y", "20", "--theta", "0.3", "--mode", "1", "--R", "200")
+    assert rc == 0 and "1/kappa(A_bar) 0.529280" in out
+
+
+@pytest.mark.parametrize("theta", [["--theta", "0"], []])
+def test_unreachable_is_not_an_error(theta):
+    rc, out, _ = run("pose", "--x", "2000", "--y", "0", *theta, "--mode", "1", "--json")
+    assert rc == 0
+    assert json.loads(out)["reachable"] is False
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--x", "0", "--y", "0", "--mode", "9"], "mode"),
+    (["--x", "0", "--y", "0", "--mode", "0"], "mode"),
+    (["--x", "0", "--y", "0", "--mode", "two"], "mode"),
+    (["--x", "nan", "--y", "0", "--mode", "1"], "x"),
+    (["--x", "0", "--y", "inf", "--mode", "1"], "y"),
+    (["--x", "0", "--y", "0", "--theta", "nan", "--mode", "1"], "theta"),
+    (["--x", "0", "--y", "0", "--mode", "1", "--R", "0"], "R"),
+    (["--x", "0", "--y", "0", "--mode", "1", "--r", "-5"], "r"),
+    (["--x", "0", "--y", "0", "--mode", "1", "--l", "inf"], "l"),
+    (["--x", "0", "--y", "0", "--mode", "1", "--L", "0"], "L"),
+    (["--y", "0", "--mode", "1"], "--x"),
+    (["--x", "0", "--y", "0"], "--mode"),
+    (["--x", "0", "--y", "0", "--mode", "1", "--bogus", "1"], "--bogus"),
+])
+def test_bad_input_exits_2_with_one_line(args, word):
+    rc, out, err = run("pose", *args)
+    assert rc == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert word in lines[0]
+    assert "Traceback" not in err
+
+
+def test_unknown_command_exits_2():
+    rc, _, err = run("frobnicate")
+    assert rc == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_loci_writes_npz(tmp_path):
+    import numpy as np
+    out = tmp_path / "loci.npz"
+    rc, _, err = run("loci", "--n", "41", "--n-theta", "72", "--modes", "1", "2", "--out", str(out), "--quiet")
+    assert rc == 0, err
+    z = np.load(out)
+    assert z["x"].shape == (41,) and z["best_A_bar_mode1"].shape == (41, 41)
+    assert {"theta_K_bar_mode2", "best_B_mode2", "reachable"} <= set(z.files)
+    rc, _, err = run("loci", "--n", "2", "--out", str(out))
+    assert rc == 2 and "n must be an integer in 3..20001" in err
