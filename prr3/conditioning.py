@@ -19,12 +19,17 @@ sigma_2 sigma_3, sigma_1 sigma_3, sigma_1 sigma_2),
 so only *largest* eigenvalues of the symmetric matrices M M^T and N N^T are
 needed, never a small eigenvalue that would suffer from cancellation.  The
 largest eigenvalue of a symmetric 3x3 matrix is found from the trigonometric
-parametrisation of its characteristic cubic, with the trigonometric functions
-replaced by a few Newton steps on the cubic, and, when the two largest
-eigenvalues nearly coincide (where the cubic loses half the digits), by
+parametrisation of its characteristic cubic, with 2 cos(arccos(x) / 3) replaced
+by a polynomial in sqrt(1 + x) (no trigonometric call), and, when the two
+largest eigenvalues nearly coincide (where the cubic loses digits), by
 deflating the well-separated smallest eigenvector and solving the remaining
 2x2 problem exactly.  The result agrees with ``numpy.linalg.svd`` to about
 ``eps * kappa``, which is also the accuracy of the SVD itself.
+
+The formula is branch-free (:func:`inv_cond3_fast`, which flags the rare
+entries needing the deflation) so that compiled loops over many matrices
+vectorise; :func:`inv_cond3` is the scalar, always accurate version.  Both the
+array API :func:`inverse_condition` and the loci engine use these functions.
 """
 from __future__ import annotations
 
@@ -36,23 +41,78 @@ from numba import njit
 __all__ = ["inverse_condition", "inverse_condition_diag", "inverse_condition_svd"]
 
 
-@njit(cache=True, inline="always")
+# Monomial coefficients (in s = sqrt(1 + x)) of the degree-15 Chebyshev interpolant of
+# t(s) = 2 cos(acos(s^2 - 1) / 3) = 2 cos((pi - 2 asin(s / sqrt 2)) / 3) on [0, sqrt 2];
+# max error 1.6e-14 (tests/test_conditioning.py::test_top_root_polynomial).  t is analytic
+# in s (its only nearby singularity is at s = -sqrt 2), hence the fast convergence.
+_T_COEF = (1.0000000000000075, 0.816496580924004, -0.1111111108530696, 0.037800760945622035,
+           -0.016460816209042044, 0.008084451048355914, -0.004263892118785858,
+           0.0023497831073518317, -0.0013183233718905276, 0.0007246253094997671,
+           -0.00036874647821605295, 0.00016192626007680203, -5.672762017638883e-05,
+           1.4460155670157541e-05, -2.342654624953864e-06, 1.7912410617129936e-07)
+
+#: Below this x the two largest eigenvalues nearly coincide and the cubic loses digits
+#: (dt/dx grows like 1 / sqrt(1 + x)); there the 2x2 deflation is used instead.
+_X_CLOSE = -0.999
+
+_FLAGS = dict(cache=True, error_model="numpy", fastmath={"contract"})
+
+
+@njit(inline="always", **_FLAGS)
 def _top_root(x):
-    """Largest root t in [1.53, 2] of t^3 - 3 t - 2 x = 0 for x in [-1/2, 1].
+    """Largest root t in [1, 2] of t^3 - 3 t - 2 x = 0 for x in [-1, 1]: 2 cos(arccos(x) / 3).
 
-    Equals 2 cos(arccos(x) / 3); computed by Newton steps from a chord
-    (t(x) is concave, f convex: after the first step the iterates decrease
-    monotonically to the root and f' >= 4 keeps it well conditioned).
+    A polynomial in s = sqrt(1 + x), no trigonometric call, no division; accurate to
+    1.6e-14 for exact x (the error of x itself is amplified by dt/dx near x = -1).
     """
-    t = 1.5320888862379560 + (x + 0.5) * 0.31194074250802933
-    for _ in range(5):
-        t -= (t * t * t - 3.0 * t - 2.0 * x) / (3.0 * t * t - 3.0)
-    return t
+    s = math.sqrt(max(1.0 + x, 0.0))
+    c = _T_COEF
+    t = c[15]
+    t = t * s + c[14]
+    t = t * s + c[13]
+    t = t * s + c[12]
+    t = t * s + c[11]
+    t = t * s + c[10]
+    t = t * s + c[9]
+    t = t * s + c[8]
+    t = t * s + c[7]
+    t = t * s + c[6]
+    t = t * s + c[5]
+    t = t * s + c[4]
+    t = t * s + c[3]
+    t = t * s + c[2]
+    t = t * s + c[1]
+    return t * s + c[0]
 
 
-@njit(cache=True)
-def lam_max_sym3(a, b, c, d, e, f):
-    """Largest eigenvalue of the symmetric matrix [[a, b, c], [b, d, e], [c, e, f]]."""
+@njit(inline="always", **_FLAGS)
+def _lam_max_fast(a, b, c, d, e, f):
+    """Largest eigenvalue of [[a, b, c], [b, d, e], [c, e, f]] from the trigonometric form
+    of its characteristic cubic; branch-free (vectorisable).
+
+    Returns (lam, ok): ``ok`` is False where the two largest eigenvalues nearly
+    coincide, where ``lam`` is not accurate and :func:`_lam_max_close` must be used.
+    """
+    q = (a + d + f) / 3.0
+    a0 = a - q
+    d0 = d - q
+    f0 = f - q
+    p2 = (a0 * a0 + d0 * d0 + f0 * f0 + 2.0 * (b * b + c * c + e * e)) / 6.0
+    pos = p2 > 0.0
+    p2s = p2 if pos else 1.0
+    p = math.sqrt(p2s)
+    det_d = a0 * (d0 * f0 - e * e) - b * (b * f0 - e * c) + c * (b * e - d0 * c)
+    x = det_d / (2.0 * p2s * p)
+    x = min(max(x, -1.0), 1.0)
+    lam = q + p * _top_root(x) if pos else q
+    return lam, (x >= _X_CLOSE) or not pos
+
+
+@njit(**_FLAGS)
+def _lam_max_close(a, b, c, d, e, f):
+    """Largest eigenvalue when the two largest nearly coincide (x < _X_CLOSE in
+    :func:`_lam_max_fast`): deflate the well-separated smallest eigenvector and
+    solve the remaining 2x2 problem exactly."""
     q = (a + d + f) / 3.0
     a0 = a - q
     d0 = d - q
@@ -63,14 +123,8 @@ def lam_max_sym3(a, b, c, d, e, f):
     p = math.sqrt(p2)
     det_d = a0 * (d0 * f0 - e * e) - b * (b * f0 - e * c) + c * (b * e - d0 * c)
     x = det_d / (2.0 * p2 * p)
-    if x > 1.0:
-        x = 1.0
-    elif x < -1.0:
-        x = -1.0
-    if x >= -0.5:
-        # the largest eigenvalue is well separated from the middle one
-        return q + p * _top_root(x)
-    # the two largest nearly coincide; the smallest is well separated
+    x = min(max(x, -1.0), 1.0)
+    # the smallest eigenvalue is well separated: -x is near 1
     lam3 = q - p * _top_root(-x)
     r0x, r0y, r0z = a - lam3, b, c
     r1x, r1y, r1z = b, d - lam3, e
@@ -129,43 +183,27 @@ def lam_max_sym3(a, b, c, d, e, f):
     return 0.5 * (t00 + t11) + math.sqrt(h * h + t01 * t01)
 
 
-@njit(cache=True, inline="always")
-def _det3_lu(m00, m01, m02, m10, m11, m12, m20, m21, m22):
-    """det M by Gaussian elimination with partial pivoting (backward stable).
+@njit(**_FLAGS)
+def lam_max_sym3(a, b, c, d, e, f):
+    """Largest eigenvalue of the symmetric matrix [[a, b, c], [b, d, e], [c, e, f]]."""
+    lam, ok = _lam_max_fast(a, b, c, d, e, f)
+    if ok:
+        return lam
+    return _lam_max_close(a, b, c, d, e, f)
 
-    The cofactor expansion is not accurate when two singular values are small
-    (its error is eps * sigma_1^3); elimination keeps it to eps * kappa.
+
+@njit(inline="always", **_FLAGS)
+def _gram_parts(m00, m01, m02, m10, m11, m12, m20, m21, m22):
+    """Pieces of 1/kappa of M (branch-free): ``(dpiv, piv, G, H)`` with
+    ``|det M| = |dpiv| / |piv|``, G = M M^T and H = N N^T (N = cof M), each
+    as the 6 entries (00, 01, 02, 11, 12, 22).
+
+    det M comes from Gaussian elimination with partial pivoting (backward
+    stable; the cofactor expansion is not accurate when two singular values are
+    small, its error being eps * sigma_1^3): the pivot row is the one with the
+    largest |entry| in column 0, ``piv`` is that entry and ``dpiv = piv^2 det S``
+    with S the 2x2 Schur complement, formed from 2x2 minors of M.
     """
-    # first pivot: largest |entry| in column 0
-    a0, a1, a2 = abs(m00), abs(m10), abs(m20)
-    if a1 > a0 and a1 >= a2:
-        m00, m01, m02, m10, m11, m12 = m10, m11, m12, m00, m01, m02
-        sgn = -1.0
-    elif a2 > a0 and a2 > a1:
-        m00, m01, m02, m20, m21, m22 = m20, m21, m22, m00, m01, m02
-        sgn = -1.0
-    else:
-        sgn = 1.0
-    if m00 == 0.0:
-        return 0.0
-    f1 = m10 / m00
-    f2 = m20 / m00
-    b11 = m11 - f1 * m01
-    b12 = m12 - f1 * m02
-    b21 = m21 - f2 * m01
-    b22 = m22 - f2 * m02
-    if abs(b21) > abs(b11):
-        b11, b12, b21, b22 = b21, b22, b11, b12
-        sgn = -sgn
-    if b11 == 0.0:
-        return 0.0
-    c22 = b22 - (b21 / b11) * b12
-    return sgn * m00 * b11 * c22
-
-
-@njit(cache=True)
-def inv_cond3(m00, m01, m02, m10, m11, m12, m20, m21, m22):
-    """sigma_min / sigma_max of one 3x3 matrix given by its entries (row major)."""
     # cofactor matrix N
     n00 = m11 * m22 - m12 * m21
     n01 = m12 * m20 - m10 * m22
@@ -176,34 +214,85 @@ def inv_cond3(m00, m01, m02, m10, m11, m12, m20, m21, m22):
     n20 = m01 * m12 - m02 * m11
     n21 = m02 * m10 - m00 * m12
     n22 = m00 * m11 - m01 * m10
-    det = _det3_lu(m00, m01, m02, m10, m11, m12, m20, m21, m22)
-    if det == 0.0:
-        return 0.0
-    lam = lam_max_sym3(
-        m00 * m00 + m01 * m01 + m02 * m02,
-        m00 * m10 + m01 * m11 + m02 * m12,
-        m00 * m20 + m01 * m21 + m02 * m22,
-        m10 * m10 + m11 * m11 + m12 * m12,
-        m10 * m20 + m11 * m21 + m12 * m22,
-        m20 * m20 + m21 * m21 + m22 * m22,
-    )
-    mu = lam_max_sym3(
-        n00 * n00 + n01 * n01 + n02 * n02,
-        n00 * n10 + n01 * n11 + n02 * n12,
-        n00 * n20 + n01 * n21 + n02 * n22,
-        n10 * n10 + n11 * n11 + n12 * n12,
-        n10 * n20 + n11 * n21 + n12 * n22,
-        n20 * n20 + n21 * n21 + n22 * n22,
-    )
-    v = abs(det) / math.sqrt(lam * mu)
-    return 1.0 if v > 1.0 else v
+    # partial pivoting on column 0, by selects
+    a0, a1, a2 = abs(m00), abs(m10), abs(m20)
+    s1 = a1 > a0 and a1 >= a2
+    s2 = (not s1) and a2 > a0 and a2 > a1
+    p0 = m10 if s1 else (m20 if s2 else m00)
+    p1 = m11 if s1 else (m21 if s2 else m01)
+    p2 = m12 if s1 else (m22 if s2 else m02)
+    q0 = m00 if s1 else m10
+    q1 = m01 if s1 else m11
+    q2 = m02 if s1 else m12
+    r0 = m00 if s2 else m20
+    r1 = m01 if s2 else m21
+    r2 = m02 if s2 else m22
+    # piv * (Schur complement) entries, as 2x2 minors
+    b11 = p0 * q1 - q0 * p1
+    b12 = p0 * q2 - q0 * p2
+    b21 = p0 * r1 - r0 * p1
+    b22 = p0 * r2 - r0 * p2
+    dpiv = b11 * b22 - b21 * b12
+    g = (m00 * m00 + m01 * m01 + m02 * m02,
+         m00 * m10 + m01 * m11 + m02 * m12,
+         m00 * m20 + m01 * m21 + m02 * m22,
+         m10 * m10 + m11 * m11 + m12 * m12,
+         m10 * m20 + m11 * m21 + m12 * m22,
+         m20 * m20 + m21 * m21 + m22 * m22)
+    h = (n00 * n00 + n01 * n01 + n02 * n02,
+         n00 * n10 + n01 * n11 + n02 * n12,
+         n00 * n20 + n01 * n21 + n02 * n22,
+         n10 * n10 + n11 * n11 + n12 * n12,
+         n10 * n20 + n11 * n21 + n12 * n22,
+         n20 * n20 + n21 * n21 + n22 * n22)
+    return dpiv, p0, g, h
 
 
-@njit(cache=True)
+@njit(inline="always", **_FLAGS)
+def _ratio(dpiv, piv, lam, mu):
+    """1/kappa = |det M| / sqrt(lam mu) = |dpiv| / (|piv| sqrt(lam mu)), clipped to [0, 1]."""
+    den = abs(piv) * math.sqrt(lam * mu)
+    zero = dpiv == 0.0 or not den > 0.0
+    v = abs(dpiv) / (den if not zero else 1.0)
+    v = min(v, 1.0)
+    return 0.0 if zero else v
+
+
+@njit(inline="always", **_FLAGS)
+def inv_cond3_fast(m00, m01, m02, m10, m11, m12, m20, m21, m22):
+    """Branch-free 1/kappa of one 3x3 matrix: (value, ok).
+
+    ``ok`` is False (rarely) where a largest eigenvalue needs the deflation of
+    :func:`_lam_max_close`; :func:`inv_cond3` then gives the accurate value.
+    Compiled kernels call this in their vectorised loops and :func:`inv_cond3`
+    for the flagged entries: the same formula as the array API.
+    """
+    dpiv, piv, g, h = _gram_parts(m00, m01, m02, m10, m11, m12, m20, m21, m22)
+    lam, ok1 = _lam_max_fast(g[0], g[1], g[2], g[3], g[4], g[5])
+    mu, ok2 = _lam_max_fast(h[0], h[1], h[2], h[3], h[4], h[5])
+    return _ratio(dpiv, piv, lam, mu), ok1 and ok2
+
+
+@njit(**_FLAGS)
+def inv_cond3(m00, m01, m02, m10, m11, m12, m20, m21, m22):
+    """sigma_min / sigma_max of one 3x3 matrix given by its entries (row major)."""
+    dpiv, piv, g, h = _gram_parts(m00, m01, m02, m10, m11, m12, m20, m21, m22)
+    lam = lam_max_sym3(g[0], g[1], g[2], g[3], g[4], g[5])
+    mu = lam_max_sym3(h[0], h[1], h[2], h[3], h[4], h[5])
+    return _ratio(dpiv, piv, lam, mu)
+
+
+@njit(**_FLAGS)
 def _inv_cond_stack(M, out):
-    for i in range(M.shape[0]):
-        out[i] = inv_cond3(M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4],
-                           M[i, 5], M[i, 6], M[i, 7], M[i, 8])
+    n = M.shape[0]
+    ok = np.empty(n, dtype=np.bool_)
+    for i in range(n):  # vectorised, branch-free
+        out[i], ok[i] = inv_cond3_fast(M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4],
+                                       M[i, 5], M[i, 6], M[i, 7], M[i, 8])
+    for i in range(n):
+        if not ok[i]:
+            out[i] = inv_cond3(M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4],
+                               M[i, 5], M[i, 6], M[i, 7], M[i, 8])
 
 
 def inverse_condition(M) -> np.ndarray:

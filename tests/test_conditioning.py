@@ -67,3 +67,13 @@ def test_B_is_the_plain_ratio_not_its_square_root(rng):
     B[:, range(3), range(3)] = m
     np.testing.assert_allclose(prr3.inverse_condition_diag(m), prr3.inverse_condition_svd(B), rtol=1e-14)
     np.testing.assert_allclose(prr3.inverse_condition_diag(m), np.abs(m).min(1) / np.abs(m).max(1))
+
+
+def test_top_root_polynomial():
+    """The polynomial replacing 2 cos(arccos(x) / 3) in the closed form (no trig calls)."""
+    from prr3.conditioning import _top_root
+    x = np.linspace(-1.0, 1.0, 20001)
+    ref = 2 * np.cos((np.pi - 2 * np.arcsin(np.sqrt(1 + x) / np.sqrt(2))) / 3)
+    got = np.array([_top_root(v) for v in x])
+    assert np.abs(got - ref).max() < 5e-14
+    assert np.abs(got ** 3 - 3 * got - 2 * x)[x > -0.999].max() < 1e-12
