@@ -55,7 +55,8 @@ _T_COEF = (1.0000000000000075, 0.816496580924004, -0.1111111108530696, 0.0378007
 #: (dt/dx grows like 1 / sqrt(1 + x)); there the 2x2 deflation is used instead.
 _X_CLOSE = -0.999
 
-_FLAGS = dict(cache=True, error_model="numpy", fastmath={"contract"})
+_FLAGS = dict(cache=True, error_model="numpy")
+_FAST = dict(cache=True, error_model="numpy", fastmath={"contract"})
 
 
 @njit(inline="always", **_FLAGS)
@@ -282,7 +283,7 @@ def inv_cond3(m00, m01, m02, m10, m11, m12, m20, m21, m22):
     return _ratio(dpiv, piv, lam, mu)
 
 
-@njit(**_FLAGS)
+@njit(**_FAST)
 def _inv_cond_stack(M, out):
     n = M.shape[0]
     ok = np.empty(n, dtype=np.bool_)

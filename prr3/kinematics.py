@@ -96,13 +96,26 @@ def leg(ax, ay, ux, uy, r, l, x, y, ex, ey, sign):
 
 
 @njit(cache=True, inline="always")
-def leg_rows(disc, h, ux, uy, r, ex, ey, sign):
-    """m_i, l_i = c_i - b_i and k_i (eqs. 8a-8c) from a leg's solution (disc >= 0)."""
-    m = sign * math.sqrt(disc) if disc > 0.0 else 0.0
+def leg_m(disc, sign):
+    """m_i = sign sqrt(l^2 - h_i^2) (eq. 8c); 0 where disc <= 0 (the leg perpendicular to its slider)."""
+    return sign * math.sqrt(disc) if disc > 0.0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def leg_rows_m(m, h, ux, uy, r, ex, ey):
+    """l_i = c_i - b_i and k_i (eqs. 8a, 8b) from m_i and h_i."""
     lx = m * ux - h * uy
     ly = m * uy + h * ux
     # k_i = l_i^T E (p - c_i) with p - c_i = -r e:  E(p - c) = r (ey, -ex)
     k = r * (lx * ey - ly * ex)
+    return lx, ly, k
+
+
+@njit(cache=True, inline="always")
+def leg_rows(disc, h, ux, uy, r, ex, ey, sign):
+    """m_i, l_i = c_i - b_i and k_i (eqs. 8a-8c) from a leg's solution (disc >= 0)."""
+    m = leg_m(disc, sign)
+    lx, ly, k = leg_rows_m(m, h, ux, uy, r, ex, ey)
     return m, lx, ly, k
 
 

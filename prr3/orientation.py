@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from .conditioning import inv_cond3
+from .conditioning import inv_cond3, inv_cond3_fast
 from .design import PHI, Design
-from .kinematics import MODES, check_finite, check_mode, leg, leg_rows
+from .kinematics import MODES, check_finite, check_mode, leg, leg_m, leg_rows_m
 
 __all__ = ["MATRICES", "OrientationOptimum", "best_over_theta", "reachable_theta_arcs"]
 
@@ -40,61 +40,208 @@ _INVPHI = 0.6180339887498949
 _EDGE_TOL = 1e-8  # rad: an optimum this close to an arc end is reported as at the end
 
 
-@njit(cache=True, inline="always")
-def _eval_mode(A, alpha, r, l, L, x, y, ex, ey, sg, clamp):
-    """1/kappa of (A_bar, B, K_bar) at one pose; (-1, -1, -1) if unreachable."""
-    e = np.empty(9)  # A_bar rows
-    mabs0 = 0.0
-    mmin = 1e300
-    mmax = 0.0
-    serial = False
-    inv_m = np.empty(3)
+_FLAGS = dict(cache=True, error_model="numpy")
+#: the mode stage of the fused kernel also lets LLVM contract a * b + c into FMAs.  Not
+#: used for the inverse kinematics: a 1-ulp change of l^2 - h_i^2 next to an arc end
+#: (where m_i = sqrt(l^2 - h_i^2) is infinitely sensitive) moves 1/kappa by ~1e-8.
+_FAST = dict(cache=True, error_model="numpy", fastmath={"contract"})
+
+
+@njit(inline="always", **_FLAGS)
+def _pose_vals(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
+               ex0, ey0, ex1, ey1, ex2, ey2, im0, im1, im2, which):
+    """Branch-free 1/kappa of (A_bar, B, K_bar) at one reachable pose from the legs'
+    m_i, h_i, (ex_i, ey_i) = (cos, sin)(theta + phi_i) and im_i = 1/m_i (0 if m_i = 0).
+
+    nil = -1/L.  ``which`` (0, 1, 2, or 3 for all) selects what is computed.
+    Returns (icA, icB, icK, ok): ``ok`` False where :func:`inv_cond3` must redo A_bar
+    or K_bar (see :func:`prr3.conditioning.inv_cond3_fast`).
+    """
+    lx0, ly0, k0 = leg_rows_m(m0, h0, ux0, uy0, r, ex0, ey0)
+    lx1, ly1, k1 = leg_rows_m(m1, h1, ux1, uy1, r, ex1, ey1)
+    lx2, ly2, k2 = leg_rows_m(m2, h2, ux2, uy2, r, ex2, ey2)
+    kz0 = k0 * nil
+    kz1 = k1 * nil
+    kz2 = k2 * nil
+    icA = 0.0
+    okA = True
+    if which == 0 or which == 3:
+        icA, okA = inv_cond3_fast(lx0, ly0, kz0, lx1, ly1, kz1, lx2, ly2, kz2)
+    a0, a1, a2 = abs(m0), abs(m1), abs(m2)
+    mn = min(a0, min(a1, a2))
+    mx = max(a0, max(a1, a2))
+    icB = mn / (mx if mx > 0.0 else 1.0)
+    serial = mn == 0.0
+    icK = 0.0
+    okK = True
+    if which == 2 or which == 3:
+        icK, okK = inv_cond3_fast(lx0 * im0, ly0 * im0, kz0 * im0, lx1 * im1, ly1 * im1, kz1 * im1,
+                                  lx2 * im2, ly2 * im2, kz2 * im2)
+        icK = 0.0 if serial else icK
+        okK = okK or serial
+    return icA, icB, icK, okA and okK
+
+
+@njit(inline="always", **_FLAGS)
+def _pose_redo(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
+               ex0, ey0, ex1, ey1, ex2, ey2, im0, im1, im2):
+    """Accurate (icA, icK) by :func:`inv_cond3`, for the poses flagged by :func:`_pose_vals`."""
+    lx0, ly0, k0 = leg_rows_m(m0, h0, ux0, uy0, r, ex0, ey0)
+    lx1, ly1, k1 = leg_rows_m(m1, h1, ux1, uy1, r, ex1, ey1)
+    lx2, ly2, k2 = leg_rows_m(m2, h2, ux2, uy2, r, ex2, ey2)
+    kz0 = k0 * nil
+    kz1 = k1 * nil
+    kz2 = k2 * nil
+    icA = inv_cond3(lx0, ly0, kz0, lx1, ly1, kz1, lx2, ly2, kz2)
+    if m0 == 0.0 or m1 == 0.0 or m2 == 0.0:
+        return icA, 0.0
+    icK = inv_cond3(lx0 * im0, ly0 * im0, kz0 * im0, lx1 * im1, ly1 * im1, kz1 * im1,
+                    lx2 * im2, ly2 * im2, kz2 * im2)
+    return icA, icK
+
+
+@njit(inline="always", **_FLAGS)
+def _inv(sq):
+    return 1.0 / sq if sq > 0.0 else 0.0
+
+
+@njit(**_FLAGS)
+def _eval_at(A, alpha, phi, r, l, L, x, y, th, sg, clamp, which):
+    """1/kappa of matrix ``which`` (0 A_bar, 1 B, 2 K_bar) at one pose; -1 if unreachable.
+
+    Legs with l^2 - h^2 within ``clamp * l^2`` of 0 are taken exactly perpendicular to their
+    slider (m_i = 0: the limit at an arc end); ``clamp = 0``: plain reachability.
+    """
+    ms = np.empty(3)
+    hs = np.empty(3)
+    exs = np.empty(3)
+    eys = np.empty(3)
     for i in range(3):
-        disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex[i], ey[i], sg[i])
+        ex = math.cos(th + phi[i])
+        ey = math.sin(th + phi[i])
+        disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex, ey, sg[i])
         if disc < clamp * l * l:
-            # within the tolerance of an arc end the leg is taken exactly
-            # perpendicular to its slider (m_i = 0), the limit of the cusp
+            if disc < -clamp * l * l or (clamp == 0.0 and disc < 0.0):
+                return -1.0
+            disc = 0.0
+        ms[i] = leg_m(disc, sg[i])
+        hs[i] = h
+        exs[i] = ex
+        eys[i] = ey
+    ic = _pose_full(alpha, r, -1.0 / L, ms, hs, exs, eys, which)
+    return ic[0] if which == 0 else (ic[1] if which == 1 else ic[2])
+
+
+@njit(**_FLAGS)
+def _pose_full(alpha, r, nil, ms, hs, exs, eys, which):
+    """Accurate 1/kappa of (A_bar, B, K_bar) at one reachable pose (scalar)."""
+    m0, m1, m2 = ms[0], ms[1], ms[2]
+    im0, im1, im2 = _inv(abs(m0)), _inv(abs(m1)), _inv(abs(m2))
+    im0 = im0 if m0 >= 0.0 else -im0
+    im1 = im1 if m1 >= 0.0 else -im1
+    im2 = im2 if m2 >= 0.0 else -im2
+    a, b, c, ok = _pose_vals_call(alpha[0, 0], alpha[0, 1], alpha[1, 0], alpha[1, 1], alpha[2, 0], alpha[2, 1],
+                             r, nil, m0, m1, m2, hs[0], hs[1], hs[2],
+                             exs[0], eys[0], exs[1], eys[1], exs[2], eys[2], im0, im1, im2, which)
+    if not ok:
+        a2, c2 = _pose_redo_call(alpha[0, 0], alpha[0, 1], alpha[1, 0], alpha[1, 1], alpha[2, 0], alpha[2, 1],
+                            r, nil, m0, m1, m2, hs[0], hs[1], hs[2],
+                            exs[0], eys[0], exs[1], eys[1], exs[2], eys[2], im0, im1, im2)
+        if which == 0 or which == 3:
+            a = a2
+        if which == 2 or which == 3:
+            c = c2
+    return a, b, c
+
+
+#: the same function compiled once as a call (not inlined), for the scalar paths
+_pose_vals_call = njit(**_FLAGS)(_pose_vals.py_func)
+_pose_redo_call = njit(**_FLAGS)(_pose_redo.py_func)
+
+
+@njit(**_FLAGS)
+def _eval_mode3(A, alpha, phi, r, l, L, x, y, th, sg, clamp):
+    """1/kappa of (A_bar, B, K_bar) at one pose, (-1, -1, -1) if unreachable (see _eval_at)."""
+    ms = np.empty(3)
+    hs = np.empty(3)
+    exs = np.empty(3)
+    eys = np.empty(3)
+    for i in range(3):
+        ex = math.cos(th + phi[i])
+        ey = math.sin(th + phi[i])
+        disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex, ey, sg[i])
+        if disc < clamp * l * l:
             if disc < -clamp * l * l or (clamp == 0.0 and disc < 0.0):
                 return -1.0, -1.0, -1.0
             disc = 0.0
-        m, lx, ly, k = leg_rows(disc, h, alpha[i, 0], alpha[i, 1], r, ex[i], ey[i], sg[i])
-        e[3 * i] = lx
-        e[3 * i + 1] = ly
-        e[3 * i + 2] = -k / L
-        am = abs(m)
-        if am < mmin:
-            mmin = am
-        if am > mmax:
-            mmax = am
-        if m == 0.0:
-            serial = True
-            inv_m[i] = 0.0
-        else:
-            inv_m[i] = 1.0 / m
-    icA = inv_cond3(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8])
-    icB = mmin / mmax if mmax > 0.0 else 0.0
-    if serial:
-        icK = 0.0
-    else:
-        icK = inv_cond3(e[0] * inv_m[0], e[1] * inv_m[0], e[2] * inv_m[0],
-                        e[3] * inv_m[1], e[4] * inv_m[1], e[5] * inv_m[1],
-                        e[6] * inv_m[2], e[7] * inv_m[2], e[8] * inv_m[2])
-    return icA, icB, icK
+        ms[i] = leg_m(disc, sg[i])
+        hs[i] = h
+        exs[i] = ex
+        eys[i] = ey
+    return _pose_full(alpha, r, -1.0 / L, ms, hs, exs, eys, 3)
 
 
-@njit(cache=True, inline="always")
-def _eval_at(A, alpha, phi, r, l, L, x, y, th, sg, clamp, which):
-    ex = np.empty(3)
-    ey = np.empty(3)
+@njit(**_FLAGS)
+def _trig_table(phi, ths, n, EX, EY):
+    """EX[i, j], EY[i, j] = (cos, sin)(ths[j] + phi_i)."""
     for i in range(3):
-        ex[i] = math.cos(th + phi[i])
-        ey[i] = math.sin(th + phi[i])
-    a, b, c = _eval_mode(A, alpha, r, l, L, x, y, ex, ey, sg, clamp)
-    if which == 0:
-        return a
-    if which == 1:
-        return b
-    return c
+        for j in range(n):
+            EX[i, j] = math.cos(ths[j] + phi[i])
+            EY[i, j] = math.sin(ths[j] + phi[i])
+
+
+@njit(**_FLAGS)
+def _fill(A, alpha, r, l, L, x, y, EX, EY, n, signs, D, H, SQ, RS, vals, flag):
+    """The fused kernel: vals[q, w, j] = 1/kappa of matrix w (A_bar, B, K_bar) in mode q at
+    samples j < n of one position (-1 where unreachable), from the trig table EX, EY.
+
+    The legs' inverse kinematics is solved once per sample for both roots and shared by
+    the modes (which differ only by the signs of m_i); the loops over samples are
+    branch-free and vectorise; the rare samples flagged by the fast conditioning
+    formula are redone by the accurate scalar one.
+    """
+    for i in range(3):
+        ax, ay, ux, uy = A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1]
+        for j in range(n):
+            disc, s, h, cx, cy = leg(ax, ay, ux, uy, r, l, x, y, EX[i, j], EY[i, j], 1.0)
+            sq = leg_m(disc, 1.0)
+            D[i, j] = disc
+            H[i, j] = h
+            SQ[i, j] = sq
+            RS[i, j] = _inv(sq)
+    _fill_modes(alpha, r, -1.0 / L, EX, EY, n, signs, D, H, SQ, RS, vals, flag)
+
+
+@njit(**_FAST)
+def _fill_modes(alpha, r, nil, EX, EY, n, signs, D, H, SQ, RS, vals, flag):
+    """The mode stage of :func:`_fill` (vectorised over the samples j)."""
+    ux0, uy0 = alpha[0, 0], alpha[0, 1]
+    ux1, uy1 = alpha[1, 0], alpha[1, 1]
+    ux2, uy2 = alpha[2, 0], alpha[2, 1]
+    for q in range(signs.shape[0]):
+        s0, s1, s2 = signs[q, 0], signs[q, 1], signs[q, 2]
+        nbad = 0
+        for j in range(n):
+            a, b, c, ok = _pose_vals(ux0, uy0, ux1, uy1, ux2, uy2, r, nil,
+                                     s0 * SQ[0, j], s1 * SQ[1, j], s2 * SQ[2, j], H[0, j], H[1, j], H[2, j],
+                                     EX[0, j], EY[0, j], EX[1, j], EY[1, j], EX[2, j], EY[2, j],
+                                     s0 * RS[0, j], s1 * RS[1, j], s2 * RS[2, j], 3)
+            reach = D[0, j] >= 0.0 and D[1, j] >= 0.0 and D[2, j] >= 0.0
+            vals[q, 0, j] = a if reach else -1.0
+            vals[q, 1, j] = b if reach else -1.0
+            vals[q, 2, j] = c if reach else -1.0
+            bad = reach and not ok
+            flag[j] = bad
+            nbad += 1 if bad else 0
+        if nbad > 0:
+            for j in range(n):
+                if flag[j]:
+                    a, c = _pose_redo(ux0, uy0, ux1, uy1, ux2, uy2, r, nil,
+                                      s0 * SQ[0, j], s1 * SQ[1, j], s2 * SQ[2, j], H[0, j], H[1, j], H[2, j],
+                                      EX[0, j], EY[0, j], EX[1, j], EY[1, j], EX[2, j], EY[2, j],
+                                      s0 * RS[0, j], s1 * RS[1, j], s2 * RS[2, j])
+                    vals[q, 0, j] = a
+                    vals[q, 2, j] = c
 
 
 @njit(cache=True)
@@ -185,7 +332,7 @@ def _arcs(normal, A, delta, r, l, x, y):
     return res, False
 
 
-@njit(cache=True)
+@njit(**_FLAGS)
 def _golden(A, alpha, phi, r, l, L, x, y, sg, w, lo, hi):
     """Golden-section search for the maximum of 1/kappa(matrix w) on [lo, hi]: (theta, value)."""
     a_ = lo
@@ -212,52 +359,49 @@ def _golden(A, alpha, phi, r, l, L, x, y, sg, w, lo, hi):
     return d_, fd
 
 
-@njit(cache=True)
-def _scan(A, alpha, phi, r, l, L, x, y, signs, ths, cyclic, edges, best, arg, edge):
-    """Evaluate samples ``ths`` of one reachable arc (or of the full circle if ``cyclic``),
+@njit(**_FLAGS)
+def _scan(A, alpha, phi, r, l, L, x, y, signs, ths, n, EX, EY, cyclic, edges, best, arg, edge,
+          D, H, SQ, RS, vals, flag):
+    """Evaluate samples ``ths[:n]`` of one reachable arc (or of the full circle if ``cyclic``),
     update best/arg/edge, and refine every local maximum by golden section."""
     nm = signs.shape[0]
-    n = ths.shape[0]
     twopi = 2.0 * math.pi
-    vals = np.empty((n, nm, 3))
-    ex = np.empty(3)
-    ey = np.empty(3)
-    for j in range(n):
-        th = ths[j]
-        for i in range(3):
-            ex[i] = math.cos(th + phi[i])
-            ey[i] = math.sin(th + phi[i])
-        is_end = edges and (j == 0 or j == n - 1)
-        clamp = _CLAMP if is_end else 0.0
-        for q in range(nm):
-            a, b, c = _eval_mode(A, alpha, r, l, L, x, y, ex, ey, signs[q], clamp)
-            vals[j, q, 0] = a
-            vals[j, q, 1] = b
-            vals[j, q, 2] = c
-            for w in range(3):
-                v = vals[j, q, w]
-                if v > best[q, w]:
-                    best[q, w] = v
-                    arg[q, w] = (th + math.pi) % twopi - math.pi
-                    edge[q, w] = is_end
+    _fill(A, alpha, r, l, L, x, y, EX, EY, n, signs, D, H, SQ, RS, vals, flag)
+    if edges:
+        # within a tolerance of an arc end the leg is taken exactly perpendicular
+        # to its slider (m_i = 0), the limit of the cusp
+        for j in (0, n - 1):
+            for q in range(nm):
+                a, b, c = _eval_mode3(A, alpha, phi, r, l, L, x, y, ths[j], signs[q], _CLAMP)
+                vals[q, 0, j] = a
+                vals[q, 1, j] = b
+                vals[q, 2, j] = c
     for q in range(nm):
         for w in range(3):
             for j in range(n):
-                v = vals[j, q, w]
+                v = vals[q, w, j]
+                if v > best[q, w]:
+                    best[q, w] = v
+                    arg[q, w] = (ths[j] + math.pi) % twopi - math.pi
+                    edge[q, w] = edges and (j == 0 or j == n - 1)
+    for q in range(nm):
+        for w in range(3):
+            for j in range(n):
+                v = vals[q, w, j]
                 if v < 0.0:
                     continue
                 if not cyclic and (j == 0 or j == n - 1):
                     # an arc end that beats its neighbour: the maximum may sit
                     # just inside the end (square-root cusp), refine that cell
                     jn = 1 if j == 0 else n - 2
-                    if v < vals[jn, q, w]:
+                    if v < vals[q, w, jn]:
                         continue
                     lo = min(ths[j], ths[jn])
                     hi = max(ths[j], ths[jn])
                 else:
                     jp = (j - 1) % n
                     jn = (j + 1) % n
-                    if v < vals[jp, q, w] or v < vals[jn, q, w]:
+                    if v < vals[q, w, jp] or v < vals[q, w, jn]:
                         continue
                     if cyclic:
                         dth = twopi / n
@@ -274,15 +418,16 @@ def _scan(A, alpha, phi, r, l, L, x, y, signs, ths, cyclic, edges, best, arg, ed
                     edge[q, w] = edges and (abs(tb - ths[0]) < _EDGE_TOL or abs(tb - ths[n - 1]) < _EDGE_TOL)
 
 
-@njit(cache=True)
+@njit(**_FLAGS)
 def _optimum_one(A, alpha, normal, phi, delta, r, l, L, x, y, signs, n_theta, exact,
-                 best, arg, edge):
+                 best, arg, edge, TH, TEX, TEY, ths, EX, EY, D, H, SQ, RS, vals, flag):
     """Fill best/arg/edge (n_modes, 3) at one position; return False if no theta is reachable.
 
     exact: the full circle is sampled on the cyclic grid of n_theta points; otherwise
     each reachable arc is sampled on its own (ends included, >= 9 samples, spacing
     <= 2 pi / n_theta), so that short arcs near the workspace boundary are not missed.
     grid: the plain samples -pi + 2 pi j / n_theta, j = 0..n_theta-1.
+    TH, TEX, TEY: those samples and their trig table; the rest is scratch.
     """
     nm = signs.shape[0]
     twopi = 2.0 * math.pi
@@ -295,51 +440,64 @@ def _optimum_one(A, alpha, normal, phi, delta, r, l, L, x, y, signs, n_theta, ex
     if arcs.shape[0] == 0:
         return False
     dth = twopi / n_theta
-    if not exact or full:
-        ths = np.empty(n_theta)
-        for j in range(n_theta):
-            ths[j] = -math.pi + j * dth
-        if not exact:
-            # plain sampling: no refinement (cyclic=False and every sample an "end" is avoided)
-            ex = np.empty(3)
-            ey = np.empty(3)
-            for j in range(n_theta):
-                th = ths[j]
-                for i in range(3):
-                    ex[i] = math.cos(th + phi[i])
-                    ey[i] = math.sin(th + phi[i])
-                for q in range(nm):
-                    a, b, c = _eval_mode(A, alpha, r, l, L, x, y, ex, ey, signs[q], 0.0)
-                    if a > best[q, 0]:
-                        best[q, 0] = a
-                        arg[q, 0] = th
-                    if b > best[q, 1]:
-                        best[q, 1] = b
-                        arg[q, 1] = th
-                    if c > best[q, 2]:
-                        best[q, 2] = c
-                        arg[q, 2] = th
-            return best[0, 1] >= 0.0
-        _scan(A, alpha, phi, r, l, L, x, y, signs, ths, True, False, best, arg, edge)
+    if not exact:
+        # plain sampling: no refinement
+        _fill(A, alpha, r, l, L, x, y, TEX, TEY, n_theta, signs, D, H, SQ, RS, vals, flag)
+        for q in range(nm):
+            for w in range(3):
+                for j in range(n_theta):
+                    v = vals[q, w, j]
+                    if v > best[q, w]:
+                        best[q, w] = v
+                        arg[q, w] = TH[j]
+        return best[0, 1] >= 0.0
+    if full:
+        _scan(A, alpha, phi, r, l, L, x, y, signs, TH, n_theta, TEX, TEY, True, False, best, arg, edge,
+              D, H, SQ, RS, vals, flag)
         return True
     for k in range(arcs.shape[0]):
         s = arcs[k, 0]
         e = arcs[k, 1]
         nk = max(9, int(math.ceil((e - s) / dth)) + 1)
-        ths = np.empty(nk)
         for j in range(nk):
             ths[j] = s + (e - s) * j / (nk - 1)
         ths[nk - 1] = e
-        _scan(A, alpha, phi, r, l, L, x, y, signs, ths, False, True, best, arg, edge)
+        _trig_table(phi, ths, nk, EX, EY)
+        _scan(A, alpha, phi, r, l, L, x, y, signs, ths, nk, EX, EY, False, True, best, arg, edge,
+              D, H, SQ, RS, vals, flag)
     return True
 
 
-@njit(cache=True, parallel=True)
+_BLOCK = 16  # positions per scheduling unit of the parallel loop
+
+
+@njit(parallel=True, **_FLAGS)
 def _optimum_many(A, alpha, normal, phi, delta, r, l, L, xs, ys, signs, n_theta, exact,
                   best, arg, edge, reach):
-    for p in prange(xs.shape[0]):
-        reach[p] = _optimum_one(A, alpha, normal, phi, delta, r, l, L, xs[p], ys[p], signs,
-                                n_theta, exact, best[p], arg[p], edge[p])
+    nm = signs.shape[0]
+    nmax = max(n_theta, 9) + 2
+    TH = np.empty(n_theta)
+    for j in range(n_theta):
+        TH[j] = -math.pi + j * (2.0 * math.pi / n_theta)
+    TEX = np.empty((3, n_theta))
+    TEY = np.empty((3, n_theta))
+    _trig_table(phi, TH, n_theta, TEX, TEY)
+    n = xs.shape[0]
+    nblk = (n + _BLOCK - 1) // _BLOCK
+    for blk in prange(nblk):
+        ths = np.empty(nmax)
+        EX = np.empty((3, nmax))
+        EY = np.empty((3, nmax))
+        D = np.empty((3, nmax))
+        H = np.empty((3, nmax))
+        SQ = np.empty((3, nmax))
+        RS = np.empty((3, nmax))
+        vals = np.empty((nm, 3, nmax))
+        flag = np.empty(nmax, dtype=np.bool_)
+        for p in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+            reach[p] = _optimum_one(A, alpha, normal, phi, delta, r, l, L, xs[p], ys[p], signs,
+                                    n_theta, exact, best[p], arg[p], edge[p], TH, TEX, TEY,
+                                    ths, EX, EY, D, H, SQ, RS, vals, flag)
 
 
 def _geometry(design: Design):
