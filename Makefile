@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv test reproduce clean
+.PHONY: venv test reproduce bench clean
 
 # (re)create the virtual environment when it is missing or older than requirements.txt
 $(STAMP): requirements.txt pyproject.toml
@@ -22,6 +22,10 @@ test: $(STAMP)
 
 reproduce: $(STAMP)
 	$(PY) -m prr3 reproduce
+
+# loci engine throughput vs the stacked-SVD pipeline; writes bench-results.json
+bench: $(STAMP)
+	$(PY) benchmarks/loci.py
 
 clean:
 	rm -rf $(VENV) build

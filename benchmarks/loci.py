@@ -124,7 +124,6 @@ def main(argv=None) -> int:
               f"-> {poses / med:.3e} poses/s", flush=True)
 
     # the stacked-SVD pipeline on a random subsample of the same poses
-    from test_orientation import oracle_ic
     rng = np.random.default_rng(0)
     th_grid = -np.pi + 2 * np.pi * np.arange(n_theta) / n_theta
     ix = rng.integers(0, n, n_svd)
@@ -186,7 +185,8 @@ def main(argv=None) -> int:
 def _oracle_many(design, P, th, mode):
     """oracle_ic of tests/test_orientation.py for one pose per row of P (numpy + stacked SVD)."""
     from test_orientation import oracle_ic
-    return oracle_ic(_Shift(design, P), 0.0, 0.0, th, mode)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return oracle_ic(_Shift(design, P), 0.0, 0.0, th, mode)
 
 
 class _Shift:
