@@ -106,7 +106,7 @@ def _inv(sq):
 
 
 @njit(**_FLAGS)
-def _eval_at(A, alpha, phi, r, l, L, x, y, th, sg, clamp, which):
+def _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, th, sg, clamp, which):
     """1/kappa of matrix ``which`` (0 A_bar, 1 B, 2 K_bar) at one pose; -1 if unreachable.
 
     Legs with l^2 - h^2 within ``clamp * l^2`` of 0 are taken exactly perpendicular to their
@@ -116,9 +116,12 @@ def _eval_at(A, alpha, phi, r, l, L, x, y, th, sg, clamp, which):
     hs = np.empty(3)
     exs = np.empty(3)
     eys = np.empty(3)
+    # (cos, sin)(theta + phi_i) by angle addition: two trigonometric calls, not six
+    ct = math.cos(th)
+    st = math.sin(th)
     for i in range(3):
-        ex = math.cos(th + phi[i])
-        ey = math.sin(th + phi[i])
+        ex = ct * cphi[i] - st * sphi[i]
+        ey = st * cphi[i] + ct * sphi[i]
         disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex, ey, sg[i])
         if disc < clamp * l * l:
             if disc < -clamp * l * l or (clamp == 0.0 and disc < 0.0):
@@ -335,25 +338,27 @@ def _arcs(normal, A, delta, r, l, x, y):
 @njit(**_FLAGS)
 def _golden(A, alpha, phi, r, l, L, x, y, sg, w, lo, hi):
     """Golden-section search for the maximum of 1/kappa(matrix w) on [lo, hi]: (theta, value)."""
+    cphi = np.cos(phi)
+    sphi = np.sin(phi)
     a_ = lo
     b_ = hi
     c_ = b_ - _INVPHI * (b_ - a_)
     d_ = a_ + _INVPHI * (b_ - a_)
-    fc = _eval_at(A, alpha, phi, r, l, L, x, y, c_, sg, 1e-12, w)
-    fd = _eval_at(A, alpha, phi, r, l, L, x, y, d_, sg, 1e-12, w)
+    fc = _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, c_, sg, 1e-12, w)
+    fd = _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, d_, sg, 1e-12, w)
     for _ in range(_GOLDEN_ITERS):
         if fc >= fd:
             b_ = d_
             d_ = c_
             fd = fc
             c_ = b_ - _INVPHI * (b_ - a_)
-            fc = _eval_at(A, alpha, phi, r, l, L, x, y, c_, sg, 1e-12, w)
+            fc = _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, c_, sg, 1e-12, w)
         else:
             a_ = c_
             c_ = d_
             fc = fd
             d_ = a_ + _INVPHI * (b_ - a_)
-            fd = _eval_at(A, alpha, phi, r, l, L, x, y, d_, sg, 1e-12, w)
+            fd = _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, d_, sg, 1e-12, w)
     if fc >= fd:
         return c_, fc
     return d_, fd
@@ -494,7 +499,9 @@ def _optimum_many(A, alpha, normal, phi, delta, r, l, L, xs, ys, signs, n_theta,
         RS = np.empty((3, nmax))
         vals = np.empty((nm, 3, nmax))
         flag = np.empty(nmax, dtype=np.bool_)
-        for p in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+        # strided: every block samples the whole grid, so that the threads' shares of the
+        # (costly) reachable positions are balanced
+        for p in range(blk, n, nblk):
             reach[p] = _optimum_one(A, alpha, normal, phi, delta, r, l, L, xs[p], ys[p], signs,
                                     n_theta, exact, best[p], arg[p], edge[p], TH, TEX, TEY,
                                     ths, EX, EY, D, H, SQ, RS, vals, flag)
