@@ -34,7 +34,7 @@ __all__ = ["MATRICES", "OrientationOptimum", "best_over_theta", "reachable_theta
 #: Names of the matrices whose conditioning is studied, in the order of the last result axis.
 MATRICES = ("A_bar", "B", "K_bar")
 
-_GOLDEN_ITERS = 48
+_GOLDEN_ITERS = 40  # bracket 0.618^40 = 4e-9 of a cell: 1/kappa within ~1e-10 of the 48-iteration value
 _CLAMP = 1e-9  # relative tolerance on l^2 - h^2 when evaluating exactly at an arc end
 _INVPHI = 0.6180339887498949
 _EDGE_TOL = 1e-8  # rad: an optimum this close to an arc end is reported as at the end
