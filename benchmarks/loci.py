@@ -76,12 +76,16 @@ def compile_time_fresh() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def time_runs(f, runs):
+def time_runs(f, runs, cpu=None):
+    """Wall-clock seconds of each run; CPU seconds of the process appended to ``cpu``."""
     ts = []
     for _ in range(runs):
+        c0 = time.process_time()
         t0 = time.perf_counter()
         f()
         ts.append(time.perf_counter() - t0)
+        if cpu is not None:
+            cpu.append(time.process_time() - c0)
     return ts
 
 
@@ -117,11 +121,18 @@ def main(argv=None) -> int:
     for method in ("grid", "exact"):
         f = lambda: prr3.best_over_theta(d, X, Y, modes=modes, n_theta=n_theta, method=method)
         f()  # warm
-        ts = time_runs(f, runs)
+        cpu = []
+        ts = time_runs(f, runs, cpu)
         med = statistics.median(ts)
-        res[method] = {"seconds_median": med, "seconds_all": ts, "poses_per_s": poses / med}
+        cmed = statistics.median(cpu)
+        # CPU seconds are robust to other processes on the machine: poses per CPU second
+        # times the thread count is the rate the threads would reach with the cores to themselves
+        res[method] = {"seconds_median": med, "seconds_all": ts, "poses_per_s": poses / med,
+                       "cpu_seconds_median": cmed,
+                       "poses_per_cpu_s_times_threads": poses / cmed * numba.get_num_threads()}
         print(f"engine {method:5s}: {poses:.3e} poses in {med:.3f} s (median of {runs}) "
-              f"-> {poses / med:.3e} poses/s", flush=True)
+              f"-> {poses / med:.3e} poses/s  [{poses / cmed * numba.get_num_threads():.3e} "
+              f"per CPU-second x {numba.get_num_threads()} threads]", flush=True)
 
     # the stacked-SVD pipeline on a random subsample of the same poses
     rng = np.random.default_rng(0)
