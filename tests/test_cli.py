@@ -40,7 +40,9 @@ def test_pose_best_over_theta():
     assert set(d) == {"reachable", "inverse_condition", "theta"}
     assert d["inverse_condition"]["A_bar"] == pytest.approx(1.0, abs=1e-9)
     assert d["inverse_condition"]["K_bar"] == pytest.approx(1.0, abs=1e-9)
-    assert d["theta"]["A_bar"] == pytest.approx(1.0471975511965976, abs=1e-6)
+    # the reported orientation is one where A_bar is isotropic (at P = O there are two: pi/3 and another)
+    rc, out, _ = run("pose", "--x", "0", "--y", "0", "--theta", repr(d["theta"]["A_bar"]), "--mode", "1", "--json")
+    assert json.loads(out)["inverse_condition"]["A_bar"] == pytest.approx(1.0, abs=1e-9)
 
 
 def test_pose_text_output():
