@@ -23,3 +23,58 @@ def test_clean_notebook_is_independent_of_stream_chunking():
         return nbformat.writes(clean_notebook(nb))
     assert nb_with(["x\ny\n", "z\n"]) == nb_with(["x\n", "y\nz\n"])
     assert "papermill" not in nb_with(["x\n"]) and "iopub" not in nb_with(["x\n"])
+
+
+def _tiny_notebooks(folder, fail=False):
+    from nbformat.v4 import new_markdown_cell
+    folder.mkdir(parents=True, exist_ok=True)
+    nb = new_notebook()
+    params = new_code_cell("l = 200.0\nout_dir = 'figs'")
+    params.metadata["tags"] = ["parameters"]
+    body = new_code_cell("raise RuntimeError('boom')" if fail else "print(l)")
+    nb.cells = [new_markdown_cell("# t"), params, body]
+    for i, c in enumerate(nb.cells):
+        c.id = f"t{i}"
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, str(folder / "01_tiny.ipynb"))
+
+
+def test_failing_notebook_is_named_with_its_cell(tmp_path, monkeypatch):
+    import io
+
+    import prr3.reproduce as rp
+    _tiny_notebooks(tmp_path / "nb", fail=True)
+    monkeypatch.setattr(rp, "NOTEBOOK_DIR", tmp_path / "nb")
+    monkeypatch.setattr(rp, "FIGURE_DIR", tmp_path / "figs")
+    log = io.StringIO()
+    assert rp.reproduce(log=log) == 1
+    msg = log.getvalue()
+    assert "01_tiny.ipynb" in msg and "cell" in msg and "RuntimeError" in msg and "boom" in msg
+    # the source notebook is untouched and no temporary file is left behind
+    assert sorted(p.name for p in (tmp_path / "nb").iterdir()) == ["01_tiny.ipynb"]
+
+
+def test_parameters_are_checked_before_anything_runs(tmp_path, monkeypatch):
+    import pytest
+
+    import prr3.reproduce as rp
+    _tiny_notebooks(tmp_path / "nb")
+    monkeypatch.setattr(rp, "NOTEBOOK_DIR", tmp_path / "nb")
+    with pytest.raises(ValueError, match="unknown parameter 'zeta'"):
+        rp.reproduce(out=tmp_path / "o", parameters=[("zeta", "1")])
+    with pytest.raises(ValueError, match="parameter l must be a positive finite number"):
+        rp.reproduce(out=tmp_path / "o", parameters=[("l", "-3")])
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").glob("*.ipynb"))
+
+
+def test_parameter_run_writes_under_out(tmp_path, monkeypatch):
+    import io
+
+    import prr3.reproduce as rp
+    _tiny_notebooks(tmp_path / "nb")
+    monkeypatch.setattr(rp, "NOTEBOOK_DIR", tmp_path / "nb")
+    assert rp.reproduce(out=tmp_path / "o", parameters=[("l", "250")], log=io.StringIO()) == 0
+    nb = nbformat.read(str(tmp_path / "o" / "01_tiny.ipynb"), as_version=4)
+    assert "250.0" in nb.cells[-1].outputs[0]["text"]
+    src = nbformat.read(str(tmp_path / "nb" / "01_tiny.ipynb"), as_version=4)
+    assert not src.cells[-1].get("outputs")
