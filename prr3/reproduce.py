@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 __all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "notebooks", "notebook_parameters",
-           "check_parameters", "clean_notebook", "reproduce"]
+           "check_parameters", "clean_notebook", "reproduce", "WIDGET_VIEW"]
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -102,15 +102,30 @@ def check_parameters(pairs, nbs) -> dict:
     return out
 
 
+#: MIME type of a live widget's view in a notebook output (holds a random model id).
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
 def clean_notebook(nb):
-    """Strip volatile metadata (papermill timestamps, paths, durations; execution times)."""
+    """Strip volatile metadata (papermill timestamps, paths, durations; execution times).
+
+    Live widgets are kept only as their text/plain description: the widget
+    view (a random model id) and the saved widget state (random ids, PNG
+    bytes) are dropped, so that two runs give the same file; the widgets come
+    back when the notebook is run in JupyterLab.
+    """
     nb.metadata.pop("papermill", None)
+    nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)
         if cell.cell_type == "code":
             for out in cell.get("outputs", []):
                 out.get("metadata", {}).pop("papermill", None)
+                data = out.get("data")
+                if data is not None and WIDGET_VIEW in data:
+                    data.pop(WIDGET_VIEW)
+                    data["text/plain"] = "(interactive explorer: run this notebook in JupyterLab to use it)"
     return nb
 
 
