@@ -1,4 +1,4 @@
-"""Command line: ``python -m prr3 {pose,loci,table1,reproduce} ...``.
+"""Command line: ``python -m prr3 {pose,loci,table1,reproduce,html} ...``.
 
 Bad input exits with status 2 and one line on stderr naming the parameter and
 what is allowed; no traceback.
@@ -75,7 +75,7 @@ def _design(a):
 
 def _parser():
     p = _Parser(prog="python -m prr3", description="Kinematics and conditioning of the 3-PRR manipulator.")
-    sub = p.add_subparsers(dest="command", parser_class=_Parser, metavar="{pose,loci,table1,reproduce}")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser, metavar="{pose,loci,table1,reproduce,html}")
     sub.required = True
 
     q = sub.add_parser("pose", help="kinematics and conditioning at one pose, or the best over theta")
@@ -114,6 +114,9 @@ def _parser():
     q.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="override a notebook parameter (repeatable)")
     q.add_argument("--only", nargs="+", default=None, help="run only these notebooks (name prefixes)")
+
+    q = sub.add_parser("html", help="render the executed notebooks, figures and Table 1 as a static web site")
+    q.add_argument("--out", default=None, help="output folder (default build/html)")
     return p
 
 
@@ -200,11 +203,16 @@ def _cmd_reproduce(a):
     return reproduce(out=a.out, parameters=a.parameter, only=a.only)
 
 
+def _cmd_html(a):
+    from .site import main as site_main
+    return site_main(out=a.out)
+
+
 def main(argv=None) -> int:
     try:
         a = _parser().parse_args(argv)
         return {"pose": _cmd_pose, "loci": _cmd_loci, "table1": _cmd_table1,
-                "reproduce": _cmd_reproduce}[a.command](a)
+                "reproduce": _cmd_reproduce, "html": _cmd_html}[a.command](a)
     except UsageError as e:
         print(str(e).splitlines()[0] if str(e) else "usage error", file=sys.stderr)
         return 2
