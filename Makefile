@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv test reproduce clean
+.PHONY: venv test reproduce html lab clean
 
 # (re)create the virtual environment when it is missing or older than requirements.txt
 $(STAMP): requirements.txt pyproject.toml
@@ -22,6 +22,14 @@ test: $(STAMP)
 
 reproduce: $(STAMP)
 	$(PY) -m prr3 reproduce
+
+# the paper as a static web site (from the committed executed notebooks) in build/html
+html: $(STAMP)
+	$(PY) -m prr3 html
+
+# JupyterLab on the notebooks (the explorer, notebook 07, needs a live kernel)
+lab: $(STAMP)
+	$(PY) -m jupyter lab notebooks
 
 clean:
 	rm -rf $(VENV) build

@@ -1,0 +1,147 @@
+"""The explorer: pure functions (prr3.explorer) and the widgets driven by setting their values."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import prr3
+from prr3.explorer import (EXPLORER_N_THETA, EXPLORER_STEP, draw_map, draw_pose, explorer_loci, pose_report,
+                           position_report)
+from prr3.widgets import MapExplorer, PoseExplorer, explorer, mode_options
+
+
+def _texts(ax):
+    return [t.get_text() for t in ax.texts]
+
+
+def test_pose_report_matches_package(design):
+    rep = pose_report(design, 30.0, -20.0, 1.2, 2)
+    c = prr3.inverse_conditions(design, 30.0, -20.0, 1.2, 2)
+    assert rep.reachable
+    for k in ("A_bar", "B", "K_bar"):
+        assert rep.inverse_condition[k] == pytest.approx(float(getattr(c, k)), abs=1e-15)
+    assert rep.det_A == pytest.approx(float(prr3.jacobians(design, 30.0, -20.0, 1.2, 2).det_A))
+    text = rep.text()
+    assert "reachable" in text and f"1/kappa(A_bar) = {rep.inverse_condition['A_bar']:.4f}" in text
+    far = pose_report(design, design.R + design.r + design.l, 0.0, 0.0, 1)
+    assert not far.reachable and far.inverse_condition is None and "not reachable" in far.text()
+
+
+def test_draw_pose_reachable_and_not(design):
+    import matplotlib.pyplot as plt
+    from prr3.plotting import draw_base
+    fig, (a, b, c) = plt.subplots(1, 3)
+    try:
+        rep = draw_pose(a, design, 0.0, 0.0, math.pi / 3, 1)
+        assert rep.reachable and rep.inverse_condition["A_bar"] == pytest.approx(1.0, abs=1e-9)
+        assert len(a.lines) > 6  # base, sliders, legs, platform, P
+        assert "1/\u03ba(\u0100) = 1.000" in a.get_title()
+        rep = draw_pose(b, design, 1000.0, 0.0, 0.0, 1)
+        assert not rep.reachable and "not reachable" in b.get_title()
+        assert any("not reachable" in t for t in _texts(b))
+        draw_base(c, design)
+        assert len(b.lines) == len(c.lines) < len(a.lines)  # only the base: nothing drawn wrongly
+    finally:
+        plt.close(fig)
+
+
+def test_explorer_loci_cached_and_equal_to_compute_loci(design):
+    a = explorer_loci(design, 2)
+    assert explorer_loci(design, 2) is a
+    ref = prr3.compute_loci(design, grid=prr3.position_grid(design, step=EXPLORER_STEP), modes=(2,),
+                            n_theta=EXPLORER_N_THETA)
+    for k in ("A_bar", "B", "K_bar"):
+        np.testing.assert_array_equal(a.value(k, 2), ref.value(k, 2))
+    rep = position_report(a, "K_bar", 2, 0.0, 0.0)
+    assert rep.reachable and rep.value == pytest.approx(1.0, abs=1e-6)
+    assert rep.mean == pytest.approx(ref.mean("K_bar", 2))
+    with pytest.raises(ValueError, match="matrix"):
+        position_report(a, "A", 2, 0.0, 0.0)
+
+
+def test_draw_map_marks_position(design):
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    try:
+        rep = draw_map(ax, explorer_loci(design, 1), "A_bar", 1, 40.0, 20.0)
+        stars = [ln for ln in ax.lines if ln.get_marker() == "*"]
+        assert len(stars) == 1 and list(stars[0].get_xdata()) == [40.0] and list(stars[0].get_ydata()) == [20.0]
+        assert "mode 1" in ax.get_title() and "10 mm grid" in ax.get_title()
+        assert rep.reachable and 0 < rep.value < 1
+    finally:
+        plt.close(fig)
+
+
+def test_pose_explorer_driven_by_widget_values():
+    v = PoseExplorer()
+    assert set(v.controls) == {"x", "y", "theta", "mode", "R", "r", "l"}
+    assert v.report.reachable and "1/kappa(A_bar) = 1.0000" in v.text
+    assert v.png.startswith(b"\x89PNG") and v.image.value == v.png
+    v.controls["x"].value = 40.0
+    v.controls["mode"].value = 2
+    assert v.report.x == 40.0 and v.report.mode == 2 and "mode 2 (\u2212++)" in v.text
+    ref = prr3.inverse_conditions(prr3.PAPER_DESIGN, 40.0, 0.0, math.pi / 3, 2)
+    assert f"1/kappa(B)     = {float(ref.B):.4f}" in v.text
+    assert f"{float(ref.B):.4f}" in v.html.value
+    ax = v.figure.axes[0]
+    assert any(t == "$P$" for t in _texts(ax))
+    # unreachable: said in words, in the text and in the picture
+    v.set(x=float(v.controls["x"].max))
+    assert not v.report.reachable and "not reachable" in v.text
+    assert any("not reachable" in t for t in _texts(v.figure.axes[0]))
+    # the design sliders change the design
+    v.set(x=0.0, mode=1, l=250.0)
+    assert v.report.design.l == 250.0 and v.report.reachable
+
+
+def test_map_explorer_recomputes_on_design_change_only():
+    v = MapExplorer()
+    assert set(v.controls) == {"matrix", "mode", "x", "y", "R", "r", "l"}
+    first = explorer_loci(prr3.PAPER_DESIGN, 1)
+    assert "best 1/kappa(A_bar)" in v.text
+    v.set(matrix="B")
+    assert "best 1/kappa(B)" in v.text and explorer_loci(prr3.PAPER_DESIGN, 1) is first
+    v.set(x=30.0, y=-10.0)
+    star = [ln for ln in v.figure.axes[0].lines if ln.get_marker() == "*"][0]
+    assert (star.get_xdata()[0], star.get_ydata()[0]) == (30.0, -10.0)
+    v.set(l=220.0)
+    assert "l = 220 mm" in v.figure.axes[0].get_title()
+    assert v.report.mean == pytest.approx(explorer_loci(prr3.Design(200, 100, 220), 1).mean("B", 1))
+
+
+def test_map_update_time_budget():
+    """One map update after a design change (loci, drawing, PNG) at the default resolution: < 0.3 s median.
+
+    The budget is for an unloaded machine; on a busy one the median can exceed it, so a
+    miss by less than a factor 2 is reported as xfail, not as a failure.
+    """
+    v = MapExplorer()
+    secs = v.time_updates(5)
+    med = float(np.median(secs))
+    print(f"map update: median {med:.3f} s, fastest {min(secs):.3f} s")
+    assert med < 0.6, f"map update far over budget: {secs}"
+    if med > 0.3:
+        pytest.xfail(f"map update median {med:.3f} s > 0.3 s (busy machine?)")
+
+
+def test_linked_views():
+    box, pose, mp = explorer()
+    mp.controls["x"].value = 12.0
+    assert pose.controls["x"].value == 12.0 and pose.report.x == 12.0
+    pose.controls["R"].value = 210.0
+    assert mp.report.mean == pytest.approx(explorer_loci(prr3.Design(210, 100, 200), 1).mean("A_bar", 1))
+    assert [o[1] for o in mode_options()] == list(range(1, 9))
+
+
+def test_jupyterlab_widgets_extension_enabled():
+    r = subprocess.run([sys.executable, "-m", "jupyter", "labextension", "list"], capture_output=True, text=True,
+                       timeout=120)
+    out = r.stdout + r.stderr
+    line = next((ln for ln in out.splitlines() if "@jupyter-widgets/jupyterlab-manager" in ln), None)
+    assert line is not None, f"ipywidgets' JupyterLab extension is not installed:\n{out}"
+    assert "enabled" in line and "OK" in line, line
