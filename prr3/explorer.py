@@ -142,9 +142,9 @@ def draw_pose(ax, design: Design, x: float, y: float, theta: float, mode: int,
     ax.set_ylabel("y (mm)")
     if rep.reachable:
         ic = rep.inverse_condition
-        ax.set_title(f"mode {rep.mode} ({sign_label(rep.mode)}):  1/\u03ba(\u0100) = {ic['A_bar']:.3f},  "
-                     f"1/\u03ba(B) = {ic['B']:.3f},  1/\u03ba(K\u0304) = {ic['K_bar']:.3f}\n"
-                     f"det A = {rep.det_A:.3g} mm\u2074", fontsize=9)
+        ax.set_title(f"mode {rep.mode} ({sign_label(rep.mode)}), det A = {rep.det_A:.3g} mm\u2074\n"
+                     f"1/\u03ba:  \u0100 {ic['A_bar']:.3f},  B {ic['B']:.3f},  K\u0304 {ic['K_bar']:.3f}",
+                     fontsize=9)
     else:
         ax.set_title(f"mode {rep.mode} ({sign_label(rep.mode)}): not reachable", fontsize=9)
     return rep

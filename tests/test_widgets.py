@@ -40,7 +40,7 @@ def test_draw_pose_reachable_and_not(design):
         rep = draw_pose(a, design, 0.0, 0.0, math.pi / 3, 1)
         assert rep.reachable and rep.inverse_condition["A_bar"] == pytest.approx(1.0, abs=1e-9)
         assert len(a.lines) > 6  # base, sliders, legs, platform, P
-        assert "1/\u03ba(\u0100) = 1.000" in a.get_title()
+        assert "\u0100 1.000" in a.get_title()
         rep = draw_pose(b, design, 1000.0, 0.0, 0.0, 1)
         assert not rep.reachable and "not reachable" in b.get_title()
         assert any("not reachable" in t for t in _texts(b))
