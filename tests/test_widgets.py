@@ -145,3 +145,19 @@ def test_jupyterlab_widgets_extension_enabled():
     line = next((ln for ln in out.splitlines() if "@jupyter-widgets/jupyterlab-manager" in ln), None)
     assert line is not None, f"ipywidgets' JupyterLab extension is not installed:\n{out}"
     assert "enabled" in line and "OK" in line, line
+
+
+def test_clean_notebook_drops_widget_views_and_state():
+    import nbformat
+    from prr3.reproduce import WIDGET_VIEW, clean_notebook
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {"abc": {}}}}
+    cell = nbformat.v4.new_code_cell("v.widget")
+    cell.outputs = [nbformat.v4.new_output("execute_result", data={
+        WIDGET_VIEW: {"model_id": "0123abcd", "version_major": 2, "version_minor": 0},
+        "text/plain": "HBox(children=(...))"}, execution_count=1)]
+    nb.cells.append(cell)
+    clean_notebook(nb)
+    assert "widgets" not in nb.metadata
+    data = nb.cells[0].outputs[0]["data"]
+    assert WIDGET_VIEW not in data and "JupyterLab" in data["text/plain"]
