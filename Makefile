@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv test reproduce bench clean
+.PHONY: venv test reproduce bench html lab clean
 
 # (re)create the virtual environment when it is missing or older than requirements.txt
 $(STAMP): requirements.txt pyproject.toml
@@ -26,6 +26,14 @@ reproduce: $(STAMP)
 # loci engine throughput vs the stacked-SVD pipeline; writes bench-results.json
 bench: $(STAMP)
 	$(PY) benchmarks/loci.py
+
+# the paper as a static web site (from the committed executed notebooks) in build/html
+html: $(STAMP)
+	$(PY) -m prr3 html
+
+# JupyterLab on the notebooks (the explorer, notebook 07, needs a live kernel)
+lab: $(STAMP)
+	$(PY) -m jupyter lab notebooks
 
 clean:
 	rm -rf $(VENV) build
