@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import http.server
 import io
+import os
 import shutil
 import subprocess
 import sys
@@ -115,7 +116,8 @@ def _not_blank(png: bytes) -> tuple:
     return im.size, colours, extrema
 
 
-@pytest.mark.skipif(chromium_path() is None, reason="chromium is not installed (apt-get install chromium)")
+@pytest.mark.skipif(chromium_path() is None and not os.environ.get("PRR3_REQUIRE_BROWSER"),
+                    reason="chromium is not installed (apt-get install chromium)")
 def test_site_in_headless_chromium(site, server, tmp_path):
     out, figs = site
     chaps = chapters(NOTEBOOK_DIR)
