@@ -79,13 +79,25 @@ def _first_heading(nb) -> str | None:
     return None
 
 
+_TEX = [(r"$\bar{\mathbf A}$", "\u0100"), (r"$\bar{\mathbf K}$", "K\u0304"), (r"$\mathbf B$", "B"),
+        (r"$\bar{\mathbf{A}}$", "\u0100"), (r"$\bar{\mathbf{K}}$", "K\u0304"), (r"$\mathbf{B}$", "B"),
+        (r"$\theta$", "\u03b8"), (r"$\kappa$", "\u03ba"), (r"$\gamma$", "\u03b3")]
+
+
+def plain_title(title: str) -> str:
+    """A heading for links and <title>: the few TeX snippets our headings use as Unicode, '$' dropped."""
+    for tex, uni in _TEX:
+        title = title.replace(tex, uni)
+    return title.replace("$", "")
+
+
 def chapters(notebook_dir=NOTEBOOK_DIR) -> list:
     """``[(path, html_name, title), ...]`` of the notebooks ``NN_*.ipynb`` in order."""
     import nbformat
     out = []
     for p in sorted(Path(notebook_dir).glob("[0-9][0-9]_*.ipynb")):
         nb = nbformat.read(p, as_version=4)
-        out.append((p, p.stem + ".html", _first_heading(nb) or p.stem))
+        out.append((p, p.stem + ".html", plain_title(_first_heading(nb) or p.stem)))
     return out
 
 
@@ -105,7 +117,7 @@ def figure_sources(notebook_dir=NOTEBOOK_DIR) -> dict:
 
 _HEAD = {"mode": "working mode", "matrix": "matrix", "paper": "paper", "paper_protocol": "paper protocol",
          "exact": "exact"}
-_MATRIX = {"A_bar": "1/&kappa;(<b>&Abar;</b>)", "B": "1/&kappa;(<b>B</b>)", "K_bar": "1/&kappa;(<b>K&#772;</b>)"}
+_MATRIX = {"A_bar": "1/&kappa;(<b>A&#772;</b>)", "B": "1/&kappa;(<b>B</b>)", "K_bar": "1/&kappa;(<b>K&#772;</b>)"}
 
 
 def table1_html(figure_dir=FIGURE_DIR) -> str | None:
@@ -140,6 +152,12 @@ def table1_html(figure_dir=FIGURE_DIR) -> str | None:
         text = md(md_path.read_text(encoding="utf-8"))
         return text.replace("<table>", '<table class="table1" id="table1">', 1)
     return None
+
+
+def _figure_order(stem: str):
+    """The paper's figures first, by number, then the others by name."""
+    m = re.match(r"fig(\d+)", stem)
+    return (0, int(m.group(1)), stem) if m else (1, 0, stem)
 
 
 def _caption(stem: str) -> str:
@@ -231,7 +249,7 @@ def build_site(out=None, notebook_dir=NOTEBOOK_DIR, figure_dir=FIGURE_DIR) -> Pa
         raise ValueError(f"no notebooks NN_*.ipynb in {notebook_dir}")
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
-    figs = sorted(p.stem for p in Path(figure_dir).glob("*.png"))
+    figs = sorted((p.stem for p in Path(figure_dir).glob("*.png")), key=_figure_order)
     for stem in figs:
         shutil.copyfile(Path(figure_dir) / f"{stem}.png", out / "figures" / f"{stem}.png")
 
