@@ -7,13 +7,12 @@ two runs give byte-identical files.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from .design import Design
+from .files import atomic_path
 from .kinematics import inverse_kinematics, mode_signs
 
 __all__ = ["use_deterministic_style", "save_figure", "draw_manipulator", "draw_base",
@@ -63,15 +62,8 @@ def save_figure(fig, name: str, out_dir, formats=("png", "pdf"), dpi: int = 200)
         if fmt not in _METADATA:
             raise ValueError(f"format must be one of {sorted(_METADATA)}, got {fmt!r}")
         final = out / f"{name}.{fmt}"
-        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=f".{fmt}", dir=out)
-        os.close(fd)
-        try:
+        with atomic_path(final) as tmp:
             fig.savefig(tmp, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
-            os.replace(tmp, final)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
         paths.append(final)
     return paths
 

@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from .files import atomic_path
+
 __all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "notebooks", "notebook_parameters",
            "check_parameters", "coalesce_streams", "clean_notebook", "reproduce", "WIDGET_VIEW"]
 
@@ -151,16 +153,9 @@ def clean_notebook(nb):
 
 def _atomic_write_nb(nb, path: Path):
     import nbformat
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".ipynb", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
             nbformat.write(nb, f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
@@ -169,7 +164,6 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
     Raises ValueError (exit status 2 from the command line) for an unknown
     parameter, a bad value or an unknown notebook, before anything runs.
     """
-    import nbformat
     import papermill
     from papermill.exceptions import PapermillExecutionError
 
@@ -201,7 +195,7 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
                 progress_bar=False, log_output=False, request_save_on_cell_execute=False)
         except PapermillExecutionError as e:
             os.unlink(tmp)
-            print(f" FAILED", file=log)
+            print(" FAILED", file=log)
             print(f"{path.name}: cell {e.exec_count} raised {e.ename}: {e.evalue}", file=log)
             return 1
         except BaseException:

@@ -18,12 +18,11 @@ from __future__ import annotations
 import csv
 import html
 import io
-import os
 import re
 import shutil
-import tempfile
 from pathlib import Path
 
+from .files import write_text_atomic
 from .reproduce import FIGURE_DIR, NOTEBOOK_DIR, ROOT
 
 __all__ = ["TITLE", "AUTHORS", "DEFAULT_OUT", "chapters", "figure_sources", "table1_html", "build_site"]
@@ -178,11 +177,7 @@ def _nav(chaps, i=None) -> str:
 
 
 def _write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    write_text_atomic(path, text)
 
 
 def _index(chaps, figs, sources, table) -> str:

@@ -18,12 +18,11 @@ from __future__ import annotations
 
 import csv
 import io
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from .design import PAPER_DESIGN, Design
+from .files import write_text_atomic
 from .loci import compute_loci, position_grid
 from .orientation import MATRICES
 
@@ -93,16 +92,7 @@ class Table1:
         out.mkdir(parents=True, exist_ok=True)
         paths = []
         for ext, text in (("csv", self.csv()), ("md", self.markdown())):
-            final = out / f"{stem}.{ext}"
-            fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=f".{ext}", dir=out)
-            try:
-                with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-                    f.write(text)
-                os.replace(tmp, final)
-            except BaseException:
-                if os.path.exists(tmp):
-                    os.unlink(tmp)
-                raise
+            final = write_text_atomic(out / f"{stem}.{ext}", text)
             paths.append(final)
         return paths
 

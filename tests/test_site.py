@@ -16,11 +16,9 @@ import shutil
 import subprocess
 import sys
 import threading
-from pathlib import Path
 
 import pytest
 
-import prr3
 from prr3.reproduce import FIGURE_DIR, NOTEBOOK_DIR
 from prr3.site import TITLE, build_site, chapters, table1_html
 
