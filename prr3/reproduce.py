@@ -192,7 +192,8 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
         try:
             nb = papermill.execute_notebook(
                 str(path), tmp, parameters=p, cwd=str(NOTEBOOK_DIR), kernel_name="python3",
-                progress_bar=False, log_output=False, request_save_on_cell_execute=False)
+                progress_bar=False, log_output=False, request_save_on_cell_execute=False,
+                extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no transport warning on stderr
         except PapermillExecutionError as e:
             os.unlink(tmp)
             print(" FAILED", file=log)
