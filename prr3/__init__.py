@@ -22,6 +22,7 @@ Conventions (the paper leaves them unstated; they are contracts):
 """
 from .conditioning import inverse_condition, inverse_condition_diag, inverse_condition_svd
 from .design import PAPER_DESIGN, PHI, Design
+from .forward import ForwardKinematics, forward_kinematics
 from .isotropy import (
     ISOTROPIC_THETA, CharacteristicLengthFit, IsotropySearch, characteristic_length,
     fit_characteristic_length, gamma_angles, isotropic_pose, isotropy_search,
@@ -43,6 +44,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Design", "PAPER_DESIGN", "PHI",
     "MODES", "mode_signs", "check_mode", "InverseKinematics", "inverse_kinematics",
+    "ForwardKinematics", "forward_kinematics",
     "Jacobians", "jacobians", "InverseConditions", "inverse_conditions",
     "inverse_condition", "inverse_condition_diag", "inverse_condition_svd",
     "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point", "orientation_margin",

@@ -80,3 +80,28 @@ def test_bad_coordinates(design, name, bad):
     kw[name] = bad
     with pytest.raises(ValueError, match=rf"^{name} must be finite"):
         prr3.inverse_kinematics(design, mode=1, **kw)
+
+
+@pytest.mark.parametrize("mode", range(1, 9))
+def test_round_trip_pose_joints_pose(design, rng, mode):
+    """pose -> rho (inverse kinematics) -> pose (Newton on the direct kinematics) from a perturbed guess."""
+    P = random_reachable_poses(design, rng, 60, mode, spread=100.0)
+    # away from parallel singularities, where two assembly modes with the same rho merge
+    P = P[prr3.inverse_conditions(design, *P.T, mode).A_bar > 0.1][:30]
+    rho = prr3.inverse_kinematics(design, *P.T, mode).rho
+    guess = P + rng.normal(scale=[2.0, 2.0, 0.02], size=P.shape)
+    fk = prr3.forward_kinematics(design, rho, mode, *guess.T, tol=1e-10)
+    ok = fk.converged
+    assert ok.mean() > 0.9
+    np.testing.assert_allclose(fk.x[ok], P[ok, 0], atol=1e-7)
+    np.testing.assert_allclose(fk.y[ok], P[ok, 1], atol=1e-7)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (fk.theta[ok] - P[ok, 2]))), 0, atol=1e-9)
+
+
+def test_forward_kinematics_bad_input(design):
+    with pytest.raises(ValueError, match=r"rho must have shape \(\.\.\., 3\)"):
+        prr3.forward_kinematics(design, [1.0, 2.0], 1, 0, 0, 0)
+    with pytest.raises(ValueError, match="^rho must be finite"):
+        prr3.forward_kinematics(design, [np.nan, 0, 0], 1, 0, 0, 0)
+    with pytest.raises(ValueError, match="mode must be an integer working mode"):
+        prr3.forward_kinematics(design, [0, 0, 0], 12, 0, 0, 0)
