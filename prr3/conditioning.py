@@ -194,6 +194,17 @@ def lam_max_sym3(a, b, c, d, e, f):
 
 
 @njit(inline="always", **_FLAGS)
+def _gram6(m00, m01, m02, m10, m11, m12, m20, m21, m22):
+    """The 6 distinct entries (00, 01, 02, 11, 12, 22) of M M^T, M given row major."""
+    return (m00 * m00 + m01 * m01 + m02 * m02,
+            m00 * m10 + m01 * m11 + m02 * m12,
+            m00 * m20 + m01 * m21 + m02 * m22,
+            m10 * m10 + m11 * m11 + m12 * m12,
+            m10 * m20 + m11 * m21 + m12 * m22,
+            m20 * m20 + m21 * m21 + m22 * m22)
+
+
+@njit(inline="always", **_FLAGS)
 def _gram_parts(m00, m01, m02, m10, m11, m12, m20, m21, m22):
     """Pieces of 1/kappa of M (branch-free): ``(dpiv, piv, G, H)`` with
     ``|det M| = |dpiv| / |piv|``, G = M M^T and H = N N^T (N = cof M), each
@@ -234,18 +245,8 @@ def _gram_parts(m00, m01, m02, m10, m11, m12, m20, m21, m22):
     b21 = p0 * r1 - r0 * p1
     b22 = p0 * r2 - r0 * p2
     dpiv = b11 * b22 - b21 * b12
-    g = (m00 * m00 + m01 * m01 + m02 * m02,
-         m00 * m10 + m01 * m11 + m02 * m12,
-         m00 * m20 + m01 * m21 + m02 * m22,
-         m10 * m10 + m11 * m11 + m12 * m12,
-         m10 * m20 + m11 * m21 + m12 * m22,
-         m20 * m20 + m21 * m21 + m22 * m22)
-    h = (n00 * n00 + n01 * n01 + n02 * n02,
-         n00 * n10 + n01 * n11 + n02 * n12,
-         n00 * n20 + n01 * n21 + n02 * n22,
-         n10 * n10 + n11 * n11 + n12 * n12,
-         n10 * n20 + n11 * n21 + n12 * n22,
-         n20 * n20 + n21 * n21 + n22 * n22)
+    g = _gram6(m00, m01, m02, m10, m11, m12, m20, m21, m22)
+    h = _gram6(n00, n01, n02, n10, n11, n12, n20, n21, n22)
     return dpiv, p0, g, h
 
 

@@ -48,6 +48,16 @@ _FAST = dict(cache=True, error_model="numpy", fastmath={"contract"})
 
 
 @njit(inline="always", **_FLAGS)
+def _abar_rows(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
+               ex0, ey0, ex1, ey1, ex2, ey2):
+    """The rows [l_i^T, -k_i / L] of A_bar (eq. 7) as 9 scalars, row major; nil = -1/L."""
+    lx0, ly0, k0 = leg_rows_m(m0, h0, ux0, uy0, r, ex0, ey0)
+    lx1, ly1, k1 = leg_rows_m(m1, h1, ux1, uy1, r, ex1, ey1)
+    lx2, ly2, k2 = leg_rows_m(m2, h2, ux2, uy2, r, ex2, ey2)
+    return lx0, ly0, k0 * nil, lx1, ly1, k1 * nil, lx2, ly2, k2 * nil
+
+
+@njit(inline="always", **_FLAGS)
 def _pose_vals(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
                ex0, ey0, ex1, ey1, ex2, ey2, im0, im1, im2, which):
     """Branch-free 1/kappa of (A_bar, B, K_bar) at one reachable pose from the legs'
@@ -57,12 +67,8 @@ def _pose_vals(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
     Returns (icA, icB, icK, ok): ``ok`` False where :func:`inv_cond3` must redo A_bar
     or K_bar (see :func:`prr3.conditioning.inv_cond3_fast`).
     """
-    lx0, ly0, k0 = leg_rows_m(m0, h0, ux0, uy0, r, ex0, ey0)
-    lx1, ly1, k1 = leg_rows_m(m1, h1, ux1, uy1, r, ex1, ey1)
-    lx2, ly2, k2 = leg_rows_m(m2, h2, ux2, uy2, r, ex2, ey2)
-    kz0 = k0 * nil
-    kz1 = k1 * nil
-    kz2 = k2 * nil
+    lx0, ly0, kz0, lx1, ly1, kz1, lx2, ly2, kz2 = _abar_rows(
+        ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2, ex0, ey0, ex1, ey1, ex2, ey2)
     icA = 0.0
     okA = True
     if which == 0 or which == 3:
@@ -86,12 +92,8 @@ def _pose_vals(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
 def _pose_redo(ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2,
                ex0, ey0, ex1, ey1, ex2, ey2, im0, im1, im2):
     """Accurate (icA, icK) by :func:`inv_cond3`, for the poses flagged by :func:`_pose_vals`."""
-    lx0, ly0, k0 = leg_rows_m(m0, h0, ux0, uy0, r, ex0, ey0)
-    lx1, ly1, k1 = leg_rows_m(m1, h1, ux1, uy1, r, ex1, ey1)
-    lx2, ly2, k2 = leg_rows_m(m2, h2, ux2, uy2, r, ex2, ey2)
-    kz0 = k0 * nil
-    kz1 = k1 * nil
-    kz2 = k2 * nil
+    lx0, ly0, kz0, lx1, ly1, kz1, lx2, ly2, kz2 = _abar_rows(
+        ux0, uy0, ux1, uy1, ux2, uy2, r, nil, m0, m1, m2, h0, h1, h2, ex0, ey0, ex1, ey1, ex2, ey2)
     icA = inv_cond3(lx0, ly0, kz0, lx1, ly1, kz1, lx2, ly2, kz2)
     if m0 == 0.0 or m1 == 0.0 or m2 == 0.0:
         return icA, 0.0
@@ -105,18 +107,15 @@ def _inv(sq):
     return 1.0 / sq if sq > 0.0 else 0.0
 
 
-@njit(**_FLAGS)
-def _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, th, sg, clamp, which):
-    """1/kappa of matrix ``which`` (0 A_bar, 1 B, 2 K_bar) at one pose; -1 if unreachable.
+@njit(inline="always", **_FLAGS)
+def _legs_clamped(A, alpha, cphi, sphi, r, l, x, y, th, sg, clamp, ms, hs, exs, eys):
+    """Fill m_i, h_i and (exs, eys) = (cos, sin)(theta + phi_i) of the three legs at one pose;
+    False (at the first leg that cannot reach) if the pose is unreachable.
 
-    Legs with l^2 - h^2 within ``clamp * l^2`` of 0 are taken exactly perpendicular to their
+    (cos, sin)(theta + phi_i) by angle addition: two trigonometric calls, not six.  Legs
+    with l^2 - h^2 within ``clamp * l^2`` of 0 are taken exactly perpendicular to their
     slider (m_i = 0: the limit at an arc end); ``clamp = 0``: plain reachability.
     """
-    ms = np.empty(3)
-    hs = np.empty(3)
-    exs = np.empty(3)
-    eys = np.empty(3)
-    # (cos, sin)(theta + phi_i) by angle addition: two trigonometric calls, not six
     ct = math.cos(th)
     st = math.sin(th)
     for i in range(3):
@@ -125,12 +124,25 @@ def _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, th, sg, clamp, which):
         disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex, ey, sg[i])
         if disc < clamp * l * l:
             if disc < -clamp * l * l or (clamp == 0.0 and disc < 0.0):
-                return -1.0
+                return False
             disc = 0.0
         ms[i] = leg_m(disc, sg[i])
         hs[i] = h
         exs[i] = ex
         eys[i] = ey
+    return True
+
+
+@njit(**_FLAGS)
+def _eval_at(A, alpha, cphi, sphi, r, l, L, x, y, th, sg, clamp, which):
+    """1/kappa of matrix ``which`` (0 A_bar, 1 B, 2 K_bar) at one pose; -1 if unreachable
+    (``clamp``: see :func:`_legs_clamped`)."""
+    ms = np.empty(3)
+    hs = np.empty(3)
+    exs = np.empty(3)
+    eys = np.empty(3)
+    if not _legs_clamped(A, alpha, cphi, sphi, r, l, x, y, th, sg, clamp, ms, hs, exs, eys):
+        return -1.0
     ic = _pose_full(alpha, r, -1.0 / L, ms, hs, exs, eys, which)
     return ic[0] if which == 0 else (ic[1] if which == 1 else ic[2])
 
@@ -169,18 +181,10 @@ def _eval_mode3(A, alpha, phi, r, l, L, x, y, th, sg, clamp):
     hs = np.empty(3)
     exs = np.empty(3)
     eys = np.empty(3)
-    for i in range(3):
-        ex = math.cos(th + phi[i])
-        ey = math.sin(th + phi[i])
-        disc, s, h, cx, cy = leg(A[i, 0], A[i, 1], alpha[i, 0], alpha[i, 1], r, l, x, y, ex, ey, sg[i])
-        if disc < clamp * l * l:
-            if disc < -clamp * l * l or (clamp == 0.0 and disc < 0.0):
-                return -1.0, -1.0, -1.0
-            disc = 0.0
-        ms[i] = leg_m(disc, sg[i])
-        hs[i] = h
-        exs[i] = ex
-        eys[i] = ey
+    cphi = np.cos(phi)
+    sphi = np.sin(phi)
+    if not _legs_clamped(A, alpha, cphi, sphi, r, l, x, y, th, sg, clamp, ms, hs, exs, eys):
+        return -1.0, -1.0, -1.0
     return _pose_full(alpha, r, -1.0 / L, ms, hs, exs, eys, 3)
 
 
