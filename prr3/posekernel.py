@@ -98,43 +98,43 @@ def trig_table(phi, ths, n, EX, EY):
 
 
 @kernel(inline="always", **_FLAGS)
-def legs_at(geo, x, y, th, sg, clamp, rows, ms, ims):
-    """A_bar's rows (9, row major), m_i and 1/m_i of the three legs at one pose, branch
-    signs ``sg``; False (at the first leg that cannot reach) if the pose is unreachable.
+def leg_row(geo, x, y, ct, st, i, s, clamp):
+    """Leg i at the pose (x, y, theta) with (ct, st) = (cos, sin)(theta), branch sign ``s``:
+    (slack, w_x, w_y, -k_i / L, m_i), slack < 0 if the leg cannot reach."""
+    G, r, nil, cphi, sphi = geo
+    ex = ct * cphi[i] - st * sphi[i]
+    ey = st * cphi[i] + ct * sphi[i]
+    slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1 = LEG(G, i, x + r * ex, y + r * ey, clamp)  # noqa: F821
+    wx = w0x + s * w1x
+    wy = w0y + s * w1y
+    return slack, wx, wy, k_of(wx, wy, r, ex, ey) * nil, m0 + s * m1
+
+
+@kernel(**_FLAGS)
+def eval_all(geo, x, y, th, sg, clamp, which=3):
+    """1/kappa of (A_bar, B, K_bar) at one pose, (-1, -1, -1) if unreachable; ``which``
+    (0, 1, 2 or 3 for all) as in :func:`pose_vals`.
 
     (cos, sin)(theta + phi_i) by angle addition: two trigonometric calls, not six.
     ``clamp`` (relative) lets a leg within that tolerance of the end of its reachable
     range be taken exactly at the end (the limit at an arc end); 0: plain reachability.
+    No scratch array: the scalar paths (golden section) call this thousands of times
+    per position.
     """
-    G, r, nil, cphi, sphi = geo
     ct = math.cos(th)
     st = math.sin(th)
-    for i in range(3):
-        ex = ct * cphi[i] - st * sphi[i]
-        ey = st * cphi[i] + ct * sphi[i]
-        slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1 = LEG(G, i, x + r * ex, y + r * ey, clamp)  # noqa: F821
-        if slack < 0.0:
-            return False
-        s = sg[i]
-        wx = w0x + s * w1x
-        wy = w0y + s * w1y
-        m = m0 + s * m1
-        rows[3 * i] = wx
-        rows[3 * i + 1] = wy
-        rows[3 * i + 2] = k_of(wx, wy, r, ex, ey) * nil
-        ms[i] = m
-        ims[i] = inv(m)
-    return True
-
-
-@kernel(**_FLAGS)
-def pose_full(rows, ms, ims, which):
-    """Accurate 1/kappa of (A_bar, B, K_bar) at one reachable pose (scalar)."""
-    a, b, c, ok = pose_vals_call(rows[0], rows[1], rows[2], rows[3], rows[4], rows[5], rows[6], rows[7],
-                                 rows[8], ms[0], ms[1], ms[2], ims[0], ims[1], ims[2], which)
+    s0, a00, a01, a02, m0 = leg_row(geo, x, y, ct, st, 0, sg[0], clamp)
+    s1, a10, a11, a12, m1 = leg_row(geo, x, y, ct, st, 1, sg[1], clamp)
+    s2, a20, a21, a22, m2 = leg_row(geo, x, y, ct, st, 2, sg[2], clamp)
+    if s0 < 0.0 or s1 < 0.0 or s2 < 0.0:
+        return -1.0, -1.0, -1.0
+    im0 = inv(m0)
+    im1 = inv(m1)
+    im2 = inv(m2)
+    a, b, c, ok = pose_vals_call(a00, a01, a02, a10, a11, a12, a20, a21, a22,
+                                 m0, m1, m2, im0, im1, im2, which)
     if not ok:
-        a2, c2 = pose_redo_call(rows[0], rows[1], rows[2], rows[3], rows[4], rows[5], rows[6], rows[7],
-                                rows[8], ms[0], ms[1], ms[2], ims[0], ims[1], ims[2])
+        a2, c2 = pose_redo_call(a00, a01, a02, a10, a11, a12, a20, a21, a22, m0, m1, m2, im0, im1, im2)
         if which == 0 or which == 3:
             a = a2
         if which == 2 or which == 3:
@@ -145,24 +145,8 @@ def pose_full(rows, ms, ims, which):
 @kernel(**_FLAGS)
 def eval_at(geo, x, y, th, sg, clamp, which):
     """1/kappa of matrix ``which`` (0 A_bar, 1 B, 2 K_bar) at one pose; -1 if unreachable."""
-    rows = np.empty(9)
-    ms = np.empty(3)
-    ims = np.empty(3)
-    if not legs_at(geo, x, y, th, sg, clamp, rows, ms, ims):
-        return -1.0
-    ic = pose_full(rows, ms, ims, which)
+    ic = eval_all(geo, x, y, th, sg, clamp, which)
     return ic[0] if which == 0 else (ic[1] if which == 1 else ic[2])
-
-
-@kernel(**_FLAGS)
-def eval_all(geo, x, y, th, sg, clamp):
-    """1/kappa of (A_bar, B, K_bar) at one pose, (-1, -1, -1) if unreachable."""
-    rows = np.empty(9)
-    ms = np.empty(3)
-    ims = np.empty(3)
-    if not legs_at(geo, x, y, th, sg, clamp, rows, ms, ims):
-        return -1.0, -1.0, -1.0
-    return pose_full(rows, ms, ims, 3)
 
 
 @kernel(**_FLAGS)
