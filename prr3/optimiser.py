@@ -36,8 +36,9 @@ _BLOCK = 16  # positions per scheduling unit of the parallel loop
 #: kink at most max(v - vp, v - vn); 20 leaves room for the narrow peaks of 1/kappa(A_bar)
 #: next to a 3-RRR's arc ends (5 misses some of them)
 _GAIN = 20.0
-#: rad: Brent stops when the maximum's argument is known to 2/3 of this: 1/kappa within
-#: ~1e-9 of golden section's value even at a kink
+#: rad: Brent stops when the maximum's argument is known to 1/3 of this (1e-10 rad, golden
+#: section's final bracket), so that a kink of 1/kappa(A_bar) (next to a leg's tangency,
+#: see tests/test_regression.py) is still met to ~1e-9
 _BRENT_TOL = 3e-10
 _BRENT_MAXFUN = 60  # evaluations at most (golden section's rate when no parabola is accepted)
 
@@ -93,7 +94,9 @@ def brent(geo, x, y, sg, w, lo, hi, t0, f0, t1, f1, t2, f2):
 
     For the smooth maxima of 1/kappa(A_bar) and 1/kappa(K_bar) the parabola through the
     samples is already close, so it converges in a few evaluations instead of
-    golden section's 42; it stops when the bracket is within _BRENT_TOL of theta.
+    golden section's 42; it stops when the maximum's argument is known to _BRENT_TOL.
+    The steps are those of scipy.optimize.fminbound (Brent 1973, ch. 5), started from
+    the samples instead of from a golden-section point.
     """
     a_ = lo
     b_ = hi

@@ -134,6 +134,19 @@ def test_exact_optimum_matches_dense_reference(name):
     assert worst <= 1e-6, worst
 
 
+@pytest.mark.parametrize("mode", [1, 3, 6])
+def test_a_narrow_peak_far_above_its_samples_is_refined(mode):
+    """3-RRR (default design) at P = (-170, 0): next to the end of the arc, 1/kappa(A_bar)
+    has a peak about 0.005 rad wide, well above the coarse samples around it (0.44 against
+    about 0.14 in mode 1).  The optimiser skips a local maximum of the samples that
+    cannot beat the best so far (optimiser._GAIN); this one must still be refined."""
+    d = prr3.RRRDesign()
+    ref = dense_reference(d, -170.0, 0.0, mode, n=8000)
+    got = prr3.best_over_theta(d, -170.0, 0.0, modes=(mode,)).value("A_bar", mode)
+    assert ref[0] > 0.4
+    assert abs(float(got) - ref[0]) <= 1e-6, (float(got), ref[0])
+
+
 def test_rpr_radial_legs_are_a_parallel_singularity():
     """3-RPR with similar base and platform at P = O, theta = 0: the three legs are radial,
     their lines meet at O, and det A = 0 (Gosselin & Angeles 1990, type II singularity:
