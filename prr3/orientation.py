@@ -6,7 +6,8 @@ the best 1/kappa over them is found by the compiled optimiser (:mod:`prr3.optimi
 generated per architecture from its leg functions (:mod:`prr3.arch`).
 
 ``method="exact"``: the larger of the values at every arc end and of the maxima of
-a coarse theta grid, each refined by golden section.  ``method="grid"``: the plain
+a coarse theta grid, each refined (Brent's method or golden section, see
+:mod:`prr3.optimiser`).  ``method="grid"``: the plain
 maximum over the theta samples (the "paper protocol" of Table 1 uses 24 samples,
 one every 15 degrees).
 """
