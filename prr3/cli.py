@@ -542,7 +542,7 @@ def _pdf_arguments(q):
 
 @command("pdf", "the web article printed to PDF by headless Chromium", _pdf_arguments)
 def _cmd_pdf(a):
-    from .site import pdf_main
+    from .pdf import pdf_main
     if a.out is not None:
         checks.output_file("--out", a.out, ".pdf")
     try:

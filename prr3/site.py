@@ -1,4 +1,4 @@
-"""The paper as a web article: ``python -m prr3 html`` (and ``pdf``).
+"""The paper as a web article: ``python -m prr3 html`` (:mod:`prr3.pdf` prints it).
 
 One page, ``build/html/index.html``, built from the committed, executed
 notebooks ``notebooks/NN_*.ipynb`` in their order (they are *not*
@@ -22,20 +22,18 @@ reproduction adds are S1, S2, ... in reading order.  Tables likewise
 (chapter.k), or by their ``\\tag{..}``; ``\\label{name}`` names one for
 ``\\eqref{name}``.  In the text, "Figure 6", "Figs. 6–8", "Table 1",
 "chapter 5", "notebook 5", "eq. (8c)" (when an equation has that tag) and
-``[@key]`` citations become links to the element they name.
+``[@key]`` citations become links to the element they name (:mod:`prr3.xref`).
 
 Nothing is loaded from the network: equations are converted to MathML when
 the page is built (:mod:`prr3.mathml`), styles are inline, images are files
 next to the page, there is no script.  ``python -m prr3 pdf`` prints the same
-page with headless Chromium (no LaTeX).
+page with headless Chromium (no LaTeX, :mod:`prr3.pdf`).
 """
 from __future__ import annotations
 
 import base64
-import csv
 import datetime
 import html
-import io
 import os
 import re
 import shutil
@@ -45,13 +43,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import checks
-from .bibliography import REFERENCES
 from .files import atomic_path, locked_dir, sweep_temporaries, write_text_atomic
-from .mathml import UnsupportedTeX, split_tag_label, tex_to_mathml
+from .htmltable import table_html, table_note
+from .mathml import split_tag_label
+from .readme import figure_descriptions, readme_figure_table, readme_section
 from .reproduce import FIGURE_DIR, NOTEBOOK_DIR, ROOT, WIDGET_VIEW
+from .xref import Refs, linkify, math_html, plain_text
 
-__all__ = ["TITLE", "AUTHORS", "DEFAULT_OUT", "DEFAULT_PDF", "Chapter", "Figure", "Article", "chapters",
-           "readme_figure_table", "table_html", "build_site", "find_chromium", "build_pdf", "main", "pdf_main"]
+__all__ = ["TITLE", "AUTHORS", "DEFAULT_OUT", "Chapter", "Figure", "Article", "chapters", "build_site", "main"]
 
 TITLE = "The Isoconditioning Loci of Planar Three-DOF Parallel Manipulators"
 AUTHORS = (
@@ -61,7 +60,6 @@ AUTHORS = (
     ("Jorge Angeles", "Centre for Intelligent Machines, McGill University, Montreal"),
 )
 DEFAULT_OUT = ROOT / "build" / "html"
-DEFAULT_PDF = ROOT / "build" / "prr3-article.pdf"
 README = ROOT / "README.md"
 
 #: Packages whose versions the build note lists (those that make the numbers and the page).
@@ -155,134 +153,15 @@ def _slug(text: str) -> str:
     return s or "x"
 
 
-def _plain(tokens) -> str:
-    """Plain text of inline tokens: TeX reduced to its letters, for <title> and alt texts."""
-    out = []
-    for t in tokens or ():
-        if t.type in ("text", "code_inline"):
-            out.append(t.content)
-        elif t.type.startswith("math"):
-            tex = re.sub(r"\\(mathbf|boldsymbol|mathrm|bar|overline|operatorname)\b", "", t.content)
-            tex = re.sub(r"\\([A-Za-z]+)", lambda m: _GREEK.get(m.group(1), ""), tex)
-            out.append(re.sub(r"[{}_^$\\ ]", "", tex))
-        elif t.children:
-            out.append(_plain(t.children))
-    return "".join(out).strip()
-
-
-_GREEK = {"theta": "θ", "kappa": "κ", "gamma": "γ", "rho": "ρ", "alpha": "α", "sigma": "σ", "tau": "τ",
-          "varphi": "φ", "phi": "φ", "pi": "π", "beta": "β", "varepsilon": "ε", "epsilon": "ε", "lambda": "λ"}
-
-
-class _Refs:
-    """Labels collected in the first pass, and the links written in the second."""
-
-    def __init__(self):
-        self.figures = {}      # "6" / "S1" -> anchor
-        self.tables = {}       # "1" / "S1" -> anchor
-        self.chapters = {}     # 5 -> anchor
-        self.equations = {}    # number text ("1.2", "8c") -> anchor
-        self.eq_labels = {}    # \label name -> (number, anchor)
-        self.cited = []        # reference keys in citation order
-        self.stems = {}        # file stem -> (anchor, "Figure 6" / "Table 1")
-        self.keys = {r.key for r in REFERENCES}
-        self.warnings = []
-
-    def cite_number(self, key):
-        if key not in self.cited:
-            self.cited.append(key)
-        return self.cited.index(key) + 1
-
-
-_NUM = r"S?\d+[a-z]?"
-_SEP = r"(?:\s*(?:,|and|&|–|—|-|to)\s*)"
-_XREF = re.compile(
-    rf"(?P<fig>\b(?:Fig(?:ure)?s?\.?))(?P<fs>\s+)(?P<fn>{_NUM}(?:{_SEP}{_NUM}\b)*)"
-    rf"|(?P<tab>\bTables?)(?P<ts>\s+)(?P<tn>{_NUM}(?:{_SEP}{_NUM}\b)*)"
-    rf"|(?P<ch>\b(?:[Cc]hapters?|[Nn]otebooks?))(?P<cs>\s+)(?P<cn>\d+(?:{_SEP}\d+\b)*)"
-    rf"|(?P<eq>\b(?:[Ee]qs?\.|[Ee]quations?))(?P<es>\s*\(?)(?P<en>\d+[a-z]?)"
-    r"|\\(?:eq)?ref\{(?P<lab>[^{}]+)\}"
-    r"|\[(?P<cite>@[\w:\-]+(?:\s*;\s*@[\w:\-]+)*)\]")
-
-
-def _link_list(head: str, space: str, nums: str, table: dict) -> str:
-    """``head space nums`` with each known number linked (the first together with the head)."""
-    out, first = [], True
-    for part in re.split(rf"({_SEP})", nums):
-        if re.fullmatch(_SEP, part) or not part:
-            out.append(html.escape(part))
-            continue
-        anchor = table.get(part.lstrip("0") or part) if not part.startswith("S") else table.get(part)
-        text = html.escape((head + space + part) if first else part)
-        out.append(f'<a class="xref" href="#{anchor}">{text}</a>' if anchor else text)
-        first = False
-    return "".join(out)
-
-
-def _linkify(text: str, refs: _Refs) -> str:
-    out, pos = [], 0
-    for m in _XREF.finditer(text):
-        out.append(html.escape(text[pos:m.start()]))
-        pos = m.end()
-        g = m.groupdict()
-        if g["fig"]:
-            out.append(_link_list(g["fig"], g["fs"], g["fn"], refs.figures))
-        elif g["tab"]:
-            out.append(_link_list(g["tab"], g["ts"], g["tn"], refs.tables))
-        elif g["ch"]:
-            out.append(_link_list(g["ch"], g["cs"], g["cn"], {str(k): v for k, v in refs.chapters.items()}))
-        elif g["eq"]:
-            anchor = refs.equations.get(g["en"])
-            t = html.escape(g["eq"] + g["es"] + g["en"])
-            out.append(f'<a class="xref" href="#{anchor}">{t}</a>' if anchor else t)
-        elif g["lab"]:
-            out.append(_eqref(g["lab"], refs))
-        else:
-            out.append(_cite(g["cite"], refs))
-    out.append(html.escape(text[pos:]))
-    return "".join(out)
-
-
-def _eqref(label: str, refs: _Refs) -> str:
-    if label in refs.eq_labels:
-        num, anchor = refs.eq_labels[label]
-        return f'<a class="xref" href="#{anchor}">({html.escape(num)})</a>'
-    refs.warnings.append(f"\\eqref{{{label}}}: no equation has \\label{{{label}}}")
-    return f"({html.escape(label)}?)"
-
-
-def _cite(body: str, refs: _Refs) -> str:
-    parts = []
-    for key in (k.strip().lstrip("@") for k in body.split(";")):
-        if key in refs.keys:
-            parts.append(f'<a class="cite" href="#ref-{key}">{refs.cite_number(key)}</a>')
-        else:
-            refs.warnings.append(f"[@{key}]: no such reference in prr3.bibliography")
-            parts.append(html.escape("@" + key + "?"))
-    return "[" + ", ".join(parts) + "]"
-
-
-def _math(tex: str, display: bool, refs: _Refs) -> str:
-    m = re.fullmatch(r"\s*\\(?:eq)?ref\{([^{}]+)\}\s*", tex)
-    if m:
-        return _eqref(m.group(1), refs)
-    try:
-        return tex_to_mathml(tex, display=display)
-    except UnsupportedTeX as e:
-        # shown as TeX in a marked box, and reported: the tests fail on it
-        refs.warnings.append(str(e))
-        return f'<code class="tex-error">{html.escape(tex)}</code>'
-
-
 class _Renderer:
     """markdown-it rendering with MathML, numbered equations and cross-reference links."""
 
-    def __init__(self, refs: _Refs):
+    def __init__(self, refs: Refs):
         self.md = _markdown()
         self.refs = refs
         r = self.md.renderer
-        r.rules["math_inline"] = lambda tokens, idx, options, env: _math(tokens[idx].content, False, refs)
-        r.rules["math_inline_double"] = lambda tokens, idx, options, env: _math(tokens[idx].content, True, refs)
+        r.rules["math_inline"] = lambda tokens, idx, options, env: math_html(tokens[idx].content, False, refs)
+        r.rules["math_inline_double"] = lambda tokens, idx, options, env: math_html(tokens[idx].content, True, refs)
         r.rules["math_block"] = self._math_block
         r.rules["math_block_label"] = self._math_block
         r.rules["text"] = self._text
@@ -291,12 +170,12 @@ class _Renderer:
         t = tokens[idx]
         if t.meta.get("plain"):
             return html.escape(t.content)
-        return _linkify(t.content, self.refs)
+        return linkify(t.content, self.refs)
 
     def _math_block(self, tokens, idx, options, env):
         t = tokens[idx]
         num, anchor = t.meta["prr3_eq"]
-        return (f'<div class="equation" id="{anchor}">{_math(t.meta["prr3_tex"], True, self.refs)}'
+        return (f'<div class="equation" id="{anchor}">{math_html(t.meta["prr3_tex"], True, self.refs)}'
                 f'<span class="eqno">({html.escape(num)})</span></div>\n')
 
     def parse(self, text: str):
@@ -341,7 +220,7 @@ def _title_tokens(md, nb):
 
 def chapters(notebook_dir=NOTEBOOK_DIR) -> list:
     """The chapters (:class:`Chapter`) of the notebooks ``NN_*.ipynb`` in ``notebook_dir``, in order."""
-    refs = _Refs()
+    refs = Refs()
     rend = _Renderer(refs)
     out = []
     for p in _notebook_paths(notebook_dir):
@@ -354,103 +233,9 @@ def chapters(notebook_dir=NOTEBOOK_DIR) -> list:
             for c in tok.children or ():
                 c.meta["plain"] = True
             title_html = rend.md.renderer.renderInline(tok.children, rend.md.options, {})
-            title_text = _plain(tok.children)
+            title_text = plain_text(tok.children)
         out.append(Chapter(number, p, f"chapter-{number}", title_html, title_text))
     return out
-
-
-_ROW = re.compile(r"^\|(.*)\|\s*$")
-_FILE = re.compile(r"`figures/([A-Za-z0-9_.\-]+)`")
-
-
-def readme_figure_table(readme=README) -> list:
-    """Rows ``(description, [file names], notebook or None)`` of the README's figure table.
-
-    A row names its files as ```figures/NAME.ext``` (see tests/test_figures.py)
-    and its notebook as ```notebooks/NN_x.ipynb```.
-    """
-    p = Path(readme)
-    if not p.is_file():
-        return []
-    rows = []
-    for line in p.read_text(encoding="utf-8").splitlines():
-        m = _ROW.match(line.strip())
-        if not m:
-            continue
-        cells = [c.strip() for c in m.group(1).split("|")]
-        files = _FILE.findall(line)
-        if not files:
-            continue
-        nbm = re.search(r"`notebooks/(\d\d)_[^`]*`", line)
-        rows.append((cells[0], files, int(nbm.group(1)) if nbm else None))
-    return rows
-
-
-def _readme_section(readme, pattern: str) -> str | None:
-    """The Markdown under the README heading matching ``pattern`` (to the next heading as high)."""
-    p = Path(readme)
-    if not p.is_file():
-        return None
-    lines = p.read_text(encoding="utf-8").splitlines()
-    for i, line in enumerate(lines):
-        m = re.match(r"^(#{1,6})\s+(.*)$", line)
-        if m and re.search(pattern, m.group(2), re.I):
-            level = len(m.group(1))
-            body = []
-            for ln in lines[i + 1:]:
-                h = re.match(r"^(#{1,6})\s", ln)
-                if h and len(h.group(1)) <= level:
-                    break
-                body.append(ln)
-            return "\n".join(body).strip()
-    return None
-
-
-def _descriptions(rows) -> dict:
-    """``{file stem: README description}``, the "Figure N:" prefix dropped."""
-    out = {}
-    for desc, files, _ in rows:
-        d = re.sub(r"^(Figure|Table)\s+\w+\s*:\s*", "", desc)
-        for f in files:
-            out.setdefault(f.rpartition(".")[0], d)
-    return out
-
-
-# ---------------------------------------------------------------------------- tables
-
-_COLUMN = {"mode": "working mode", "matrix": "matrix", "paper": "paper", "paper_protocol": "paper protocol",
-           "exact": "exact"}
-_CELL = {"A_bar": "1/κ(<b>Ā</b>)", "B": "1/κ(<b>B</b>)", "K_bar": "1/κ(<b>K̄</b>)"}
-
-
-def table_html(csv_text: str, anchor: str = "", caption: str = "") -> str | None:
-    """A CSV table (first row the header) as an HTML ``<table class="data">``; None if it is empty."""
-    rows = [r for r in csv.reader(io.StringIO(csv_text)) if r]
-    if not rows:
-        return None
-    head, body = rows[0], rows[1:]
-    ident = f' id="{anchor}"' if anchor else ""
-    out = [f'<table class="data"{ident}>']
-    if caption:
-        out.append(f"<caption>{caption}</caption>")
-    out.append("<thead><tr>" + "".join(f"<th>{_COLUMN.get(h, html.escape(h.replace('_', ' ')))}</th>"
-                                       for h in head) + "</tr></thead><tbody>")
-    for r in body:
-        cells = []
-        for v in r:
-            num = re.fullmatch(r"[+\-]?(\d+\.?\d*|\.\d+)(e[+\-]?\d+)?", v.strip(), re.I) is not None
-            cells.append(f'<td class="{"num" if num else "txt"}">{_CELL.get(v, html.escape(v))}</td>')
-        out.append("<tr>" + "".join(cells) + "</tr>")
-    out.append("</tbody></table>")
-    return "\n".join(out)
-
-
-def _table_note(md_path: Path) -> str:
-    """The prose lines of a ``tableN.md`` (its table rows dropped)."""
-    if not md_path.is_file():
-        return ""
-    lines = [ln.strip() for ln in md_path.read_text(encoding="utf-8").splitlines()]
-    return " ".join(ln for ln in lines if ln and not ln.startswith("|"))
 
 
 # ---------------------------------------------------------------------------- the article
@@ -556,8 +341,8 @@ def build_site(out=None, notebook_dir=NOTEBOOK_DIR, figure_dir=FIGURE_DIR, readm
 
 def _build(out: Path, chaps, figure_dir: Path, readme) -> Article:
     rows = readme_figure_table(readme)
-    desc = _descriptions(rows)
-    refs = _Refs()
+    desc = figure_descriptions(rows)
+    refs = Refs()
     rend = _Renderer(refs)
 
     # ---- pass 1: number figures, tables and equations, in reading order
@@ -578,7 +363,7 @@ def _build(out: Path, chaps, figure_dir: Path, readme) -> Article:
         label = tables[stem]
         text = desc.get(stem)
         cap = f"<b>Table {label}.</b> " + (rend.inline(text[0].upper() + text[1:]) + ". " if text else "")
-        cap += html.escape(_table_note(figure_dir / f"{stem}.md"))
+        cap += html.escape(table_note(figure_dir / f"{stem}.md"))
         return table_html((figure_dir / f"{stem}.csv").read_text(encoding="utf-8"),
                           anchor=refs.tables[label], caption=cap) or ""
 
@@ -752,7 +537,7 @@ def _front_matter(rend, refs, chaps, rows, readme, extra_tables) -> str:
     toc.append('<li class="front"><a href="#references">References</a></li>'
                '<li class="front"><a href="#build-note">Build note</a></li></ul></nav>')
     summary = ['<section id="replication-summary"><h2>Replication summary</h2>']
-    text = _readme_section(readme, r"replication summary")
+    text = readme_section(readme, r"replication summary")
     if text:
         summary.append(rend.render(rend.parse(text), heading_shift=2))
     else:
@@ -842,47 +627,6 @@ def _page(front, chapters_html, biblio, note) -> str:
         front, "<main>", chapters_html, "</main>", biblio, note, "</body></html>\n"])
 
 
-# ---------------------------------------------------------------------------- PDF
-
-def find_chromium() -> str | None:
-    """The Chromium executable: ``$PRR3_CHROMIUM``, else chromium/chromium-browser/google-chrome on PATH."""
-    env = os.environ.get("PRR3_CHROMIUM")
-    if env:
-        return env if Path(env).is_file() else None
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        p = shutil.which(name)
-        if p:
-            return p
-    return None
-
-
-def build_pdf(index, pdf, chromium=None, timeout: float = 180.0) -> Path:
-    """Print the article page ``index`` to ``pdf`` with headless Chromium (A4, print CSS).
-
-    Raises
-    ------
-    ValueError    if no Chromium is found (install the Debian package ``chromium``).
-    RuntimeError  if Chromium fails or writes no PDF.
-    """
-    exe = chromium or find_chromium()
-    if exe is None:
-        raise ValueError("pdf: chromium not found (apt-get install chromium, or set PRR3_CHROMIUM)")
-    pdf = Path(pdf)
-    pdf.parent.mkdir(parents=True, exist_ok=True)
-    import tempfile
-    with tempfile.TemporaryDirectory(prefix="prr3-pdf-") as profile, atomic_path(pdf) as tmp:
-        cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-dev-shm-usage",
-               "--disable-background-networking", "--disable-component-update", f"--user-data-dir={profile}",
-               # nothing but the page's own files: any host name fails at once
-               "--host-resolver-rules=MAP * ~NOTFOUND", "--no-pdf-header-footer",
-               f"--print-to-pdf={tmp}", Path(index).resolve().as_uri()]
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-        if r.returncode != 0 or not Path(tmp).is_file() or Path(tmp).stat().st_size == 0:
-            last = (r.stderr.strip().splitlines() or ["no output"])[-1]
-            raise RuntimeError(f"chromium --print-to-pdf failed (exit {r.returncode}): {last}")
-    return pdf
-
-
 # ---------------------------------------------------------------------------- commands
 
 def main(out=None) -> int:
@@ -891,16 +635,4 @@ def main(out=None) -> int:
     for w in art.warnings:
         print(f"warning: {w}", file=sys.stderr)
     print(f"wrote {art.index} ({len(art.chapters)} chapters, {len(art.figures)} figures)", file=sys.stderr)
-    return 0
-
-
-def pdf_main(out=None, site=None) -> int:
-    """``python -m prr3 pdf``: build the article (into ``site``, default build/html) and print it to ``out``."""
-    if site is not None and Path(site).exists() and not Path(site).is_dir():
-        raise ValueError(f"--site must be a folder, {str(site)!r} is a file")
-    art = build_site(site)
-    for w in art.warnings:
-        print(f"warning: {w}", file=sys.stderr)
-    pdf = build_pdf(art.index, DEFAULT_PDF if out is None else out)
-    print(f"wrote {pdf}", file=sys.stderr)
     return 0

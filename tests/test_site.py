@@ -29,7 +29,10 @@ import pytest
 from prr3 import __version__
 from prr3.mathml import UnsupportedTeX, math_alphanumeric, split_tag_label, tex_to_mathml
 from prr3.reproduce import FIGURE_DIR, NOTEBOOK_DIR, ROOT
-from prr3.site import TITLE, build_pdf, build_site, readme_figure_table, table_html
+from prr3.htmltable import table_html
+from prr3.pdf import build_pdf
+from prr3.readme import readme_figure_table
+from prr3.site import TITLE, build_site
 
 from _chromium import page, require_browser
 
