@@ -40,7 +40,8 @@ FORMAT = 1
 #: prr3 modules that do not change any number an atlas holds (drawing, notebooks, web,
 #: command line): editing them keeps the caches valid.  Every other module is hashed.
 _PRESENTATION = frozenset({"__main__.py", "cli.py", "plotting.py", "reproduce.py", "site.py", "widgets.py",
-                           "explorer.py", "files.py", "atlasplot.py", "pareto.py"})
+                           "explorer.py", "files.py", "atlasplot.py", "pareto.py",
+                           "labels.py", "poseplot.py", "lociplot.py", "fidelityplot.py"})
 
 
 def source_hash() -> str:
