@@ -41,7 +41,8 @@ FORMAT = 1
 #: command line): editing them keeps the caches valid.  Every other module is hashed.
 _PRESENTATION = frozenset({"__main__.py", "cli.py", "plotting.py", "reproduce.py", "site.py", "widgets.py",
                            "explorer.py", "files.py", "atlasplot.py", "pareto.py", "pdf.py", "xref.py",
-                           "readme.py", "htmltable.py"})
+                           "readme.py", "htmltable.py", "labels.py", "poseplot.py", "lociplot.py",
+                           "fidelityplot.py"})
 
 
 def source_hash() -> str:
