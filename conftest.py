@@ -11,6 +11,8 @@
   table lists for it.
 * The last item, ``tracked_files_unchanged``, checks that no tracked file of
   ``figures/`` or ``notebooks/`` changed during the run.
+* Every figure saved is checked for overlapping labels (``PRR3_STRICT_LABELS``), in a
+  run of ``notebooks/`` alone too.
 * Hidden files and the temporaries of :func:`prr3.files.atomic_path` are never
   collected: a run killed in the middle of a save cannot break collection.
 """
@@ -28,6 +30,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent
 REDIRECT_ENV = "PRR3_REDIRECT_CHECKOUT_WRITES"  # = prr3.files.REDIRECT_ENV (not imported: no numba at startup)
+# every figure saved in the session (tests, and the notebooks' kernels, which inherit this
+# environment) is refused if two of its texts overlap: = prr3.plotting.STRICT_LABELS_ENV
+STRICT_LABELS_ENV = "PRR3_STRICT_LABELS"
+os.environ[STRICT_LABELS_ENV] = "1"
 _state: dict = {}
 
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["text_overlaps", "upright_clabels"]
+__all__ = ["layout_renderer", "text_overlaps", "upright_clabels"]
 
 
-def _renderer(fig):
+def layout_renderer(fig):
     """A renderer of ``fig`` once its layout is done (a figure made with ``Figure()`` gets an Agg
     canvas first).  ``draw_without_rendering`` runs the layout (constrained layout, aspect,
     annotation positions) without rasterising, which is what text extents need."""
@@ -41,7 +41,7 @@ def text_overlaps(fig, pad: float = 0.0) -> list:
     list of (str, str)   the two texts of each overlapping pair.
     """
     from matplotlib.text import Text
-    renderer = _renderer(fig)
+    renderer = layout_renderer(fig)
     hidden = set()
     for ax in fig.axes:
         # tick labels of ticks outside the view interval exist as Text objects but are not drawn
@@ -79,7 +79,7 @@ def _annotate_clear(ax, text, spots, **kw):
     """Annotate ``text`` at the first of ``spots`` (data coordinates) where its box overlaps no
     other text of the figure; at the spot of least overlap if there is none."""
     from matplotlib.text import Text
-    r = _renderer(ax.figure)
+    r = layout_renderer(ax.figure)
     others = [Text.get_window_extent(t, r) for t in ax.figure.findobj(Text)
               if t.get_visible() and t.get_text().strip() and t.axes is ax]
     best, best_area = None, np.inf
@@ -163,7 +163,7 @@ def upright_clabels(ax, cs, fmt="%.1f", fontsize=7, keep=None, tidy: bool = True
     # first pass, not inline: where matplotlib would put the labels; drop those that would
     # overlap an earlier one (crowded corners), then label inline at the positions kept
     trial = ax.clabel(cs, fmt=fmt, fontsize=fontsize, inline=False, rightside_up=True)
-    r = _renderer(ax.figure)
+    r = layout_renderer(ax.figure)
     kept, boxes = [], []
     for t in trial:
         bb = t.get_window_extent(r).expanded(1.15, 1.3)

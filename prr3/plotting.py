@@ -22,7 +22,7 @@ from pathlib import Path
 
 from .fidelityplot import aspects_figure, edge_peak_figure, protocol_scan_figure
 from .files import atomic_path
-from .labels import text_overlaps, upright_clabels
+from .labels import layout_renderer, text_overlaps, upright_clabels
 from .lociplot import LEVELS, loci_figure, plot_loci, plot_region, true_boundary
 from .poseplot import (draw_angle, draw_base, draw_leg_axes, draw_manipulator, draw_right_angle,
                        isotropic_pair_figure, sign_label, working_modes_figure)
@@ -72,12 +72,16 @@ def save_figure(fig, name: str, out_dir, formats=("png", "pdf"), dpi: int = 200)
     With the environment variable ``PRR3_STRICT_LABELS`` set (the test suite sets
     it, so that every figure the notebooks write under nbval is checked), a
     figure in which two texts overlap (:func:`text_overlaps`) raises ValueError.
+    The check's layout pass is run either way, so that a figure's bytes do not
+    depend on whether it was checked (a second constrained-layout pass moves it).
     """
     if os.environ.get(STRICT_LABELS_ENV):
-        clash = text_overlaps(fig, pad=1.0)
+        clash = text_overlaps(fig, pad=1.0)  # runs the layout pass
         if clash:
             raise ValueError(f"figure {name}: overlapping text labels: "
                              + "; ".join(f"{a!r} / {b!r}" for a, b in clash))
+    else:
+        layout_renderer(fig)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []

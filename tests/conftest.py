@@ -1,14 +1,9 @@
-import os
-
 import numpy as np
 import pytest
 
 import prr3
-from prr3.plotting import STRICT_LABELS_ENV
 
-# every figure a notebook saves under nbval (`make test` runs tests/ and notebooks/ in one session,
-# and the kernels inherit this environment) is refused if two of its texts overlap
-os.environ[STRICT_LABELS_ENV] = "1"
+# the label check (PRR3_STRICT_LABELS) is set for the whole session by the checkout's conftest.py
 
 
 @pytest.fixture

@@ -42,6 +42,29 @@ def test_save_figure_refuses_overlapping_labels_in_strict_mode(tmp_path, monkeyp
     plt.close(fig)
 
 
+def test_a_figure_saved_with_or_without_the_label_check_has_the_same_bytes(tmp_path, monkeypatch):
+    """The check's layout pass moves a constrained-layout figure; it is run either way, so that
+    the committed figures (made under the check) are what a plain run of a notebook writes."""
+    def figure():
+        fig, axes = plt.subplots(1, 2, figsize=(6, 3), layout="constrained")
+        for k, ax in enumerate(axes):
+            im = ax.imshow(np.arange(12.0).reshape(3, 4) * (k + 1))
+            ax.set_title(f"a rather long title for panel {k + 1}")
+            fig.colorbar(im, ax=ax, label="1/kappa")
+        fig.suptitle("two panels")
+        return fig
+    out = {}
+    for strict in (True, False):
+        if strict:
+            monkeypatch.setenv(STRICT_LABELS_ENV, "1")
+        else:
+            monkeypatch.delenv(STRICT_LABELS_ENV, raising=False)
+        fig = figure()
+        out[strict] = save_figure(fig, f"f{int(strict)}", tmp_path)[0].read_bytes()
+        plt.close(fig)
+    assert out[True] == out[False]
+
+
 @pytest.mark.parametrize("pose", [(0.0, 0.0, np.pi / 3, 1), (30.0, 20.0, 0.4, 1), (0.0, -124.5, 0.0, 2)])
 def test_manipulator_labels_do_not_overlap(design, pose):
     fig, ax = plt.subplots(figsize=(5, 5))
