@@ -343,9 +343,9 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
     cost = check_sizes(params)
     check_design(params)
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
-    # the paper's design: figures are checked for overlapping labels as under the test suite, and
-    # so drawn the same way, byte for byte what the tests' runs write.  A parameter run draws
-    # other designs, whose labels may touch: it is not refused for that
+    # the paper's design: figures are checked for overlapping labels as under the test suite.  A
+    # parameter run draws other designs, whose labels may touch: it is not refused for that
+    # (the figures' bytes do not depend on the check, see plotting.save_figure)
     from .plotting import STRICT_LABELS_ENV
     strict_before = os.environ.get(STRICT_LABELS_ENV)  # put back afterwards: the caller's setting
     if params:
