@@ -106,10 +106,10 @@ def brent(geo, x, y, sg, w, lo, hi, t0, f0, t1, f1, t2, f2):
     e = b_ - a_
     rat = 0.0
     cg = 1.0 - _INVPHI
+    tol1 = _BRENT_TOL / 3.0  # absolute only: theta is O(1) rad, so no relative term is needed
+    tol2 = 2.0 * tol1
     for _ in range(_BRENT_MAXFUN):
         xm = 0.5 * (a_ + b_)
-        tol1 = _BRENT_TOL / 3.0
-        tol2 = 2.0 * tol1
         if abs(xf - xm) <= tol2 - 0.5 * (b_ - a_):
             break
         golden_step = True

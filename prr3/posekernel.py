@@ -46,6 +46,13 @@ def inv(v):
     return 1.0 / v if v != 0.0 else 0.0
 
 
+@kernel(inline="always", **_FLAGS)
+def branch(w0x, w0y, w1x, w1y, m0, m1, s):
+    """The branch of sign s of a leg solved by ``LEG``: (w_x, w_y, m) with
+    w = w0 + s w1 and m = m0 + s m1."""
+    return w0x + s * w1x, w0y + s * w1y, m0 + s * m1
+
+
 @kernel(inline="always", **_FAST)
 def pose_vals(a00, a01, a02, a10, a11, a12, a20, a21, a22, m0, m1, m2, im0, im1, im2, which):
     """Branch-free 1/kappa of (A_bar, B, K_bar) at one reachable pose from A_bar's rows,
@@ -105,9 +112,8 @@ def leg_row(geo, x, y, ct, st, i, s, clamp):
     ex = ct * cphi[i] - st * sphi[i]
     ey = st * cphi[i] + ct * sphi[i]
     slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1 = LEG(G, i, x + r * ex, y + r * ey, clamp)  # noqa: F821
-    wx = w0x + s * w1x
-    wy = w0y + s * w1y
-    return slack, wx, wy, k_of(wx, wy, r, ex, ey) * nil, m0 + s * m1
+    wx, wy, m = branch(w0x, w0y, w1x, w1y, m0, m1, s)
+    return slack, wx, wy, k_of(wx, wy, r, ex, ey) * nil, m
 
 
 @kernel(**_FLAGS)
@@ -167,10 +173,7 @@ def fill(geo, x, y, EX, EY, n, signs, SL, W, vals, flag):
             slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1 = LEG(G, i, x + r * ex, y + r * ey, 0.0)  # noqa: F821
             SL[i, j] = slack
             for b in range(2):
-                s = 1.0 - 2.0 * b
-                wx = w0x + s * w1x
-                wy = w0y + s * w1y
-                m = m0 + s * m1
+                wx, wy, m = branch(w0x, w0y, w1x, w1y, m0, m1, 1.0 - 2.0 * b)
                 W[0, i, b, j] = wx
                 W[1, i, b, j] = wy
                 W[2, i, b, j] = k_of(wx, wy, r, ex, ey) * nil
@@ -238,13 +241,12 @@ def ik_loop(geo, phi, x, y, th, signs, clamp, q, m, w, k, c, reach):
                 k[j, i] = np.nan
                 continue
             s = signs[j, i]
-            wx = w0x + s * w1x
-            wy = w0y + s * w1y
+            wx, wy, mi = branch(w0x, w0y, w1x, w1y, m0, m1, s)
             qi = q0 + s * q1
             if ANGULAR:  # noqa: F821  (a compile-time constant of the architecture)
                 qi = qi - twopi * math.ceil((qi - math.pi) / twopi)  # into (-pi, pi]
             q[j, i] = qi
-            m[j, i] = m0 + s * m1
+            m[j, i] = mi
             w[j, i, 0] = wx
             w[j, i, 1] = wy
             k[j, i] = k_of(wx, wy, r, ex, ey)
