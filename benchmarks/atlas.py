@@ -44,7 +44,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 import psutil  # noqa: E402
 
 from prr3 import atlas as at  # noqa: E402
-from prr3.cluster import cores  # noqa: E402
+from prr3.atlas.cluster import cores  # noqa: E402
 
 from _daskcluster import dask_processes  # noqa: E402
 

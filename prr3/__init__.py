@@ -22,27 +22,27 @@ Conventions (the paper leaves them unstated; they are contracts):
 """
 from .arch import RPRDesign, RRRDesign, architecture_of, names as architectures
 from .arch import get as architecture
-from .conditioning import inverse_condition, inverse_condition_diag, inverse_condition_svd
-from .design import PAPER_DESIGN, PHI, Design, PlanarDesign
-from .forward import ForwardKinematics, forward_kinematics
-from .isotropy import (
+from .engine.conditioning import inverse_condition, inverse_condition_diag, inverse_condition_svd
+from .arch.design import PAPER_DESIGN, PHI, Design, PlanarDesign
+from .motion.forward import ForwardKinematics, forward_kinematics
+from .analysis.isotropy import (
     ISOTROPIC_THETA, CharacteristicLengthFit, IsotropySearch, characteristic_length,
     fit_characteristic_length, gamma_angles, isotropic_pose, isotropy_search,
 )
-from .jacobians import InverseConditions, Jacobians, inverse_conditions, jacobians
-from .kinematics import MODES, InverseKinematics, check_mode, inverse_kinematics, mode_signs
-from .index import DesignIndex, ModeIndex, design_index
-from .loci import Loci, PositionGrid, compute_loci, global_index, position_grid
-from .orientation import MATRICES, OrientationOptimum, best_over_theta, reachable_theta_arcs
-from .symmetry import SYMMETRIES, Symmetry, apply_symmetry, mode_of_signs, symmetry_between
-from .table1 import PAPER_TABLE1, Table1, table1
-from .singularities import (
+from .motion.jacobians import InverseConditions, Jacobians, inverse_conditions, jacobians
+from .motion.kinematics import MODES, InverseKinematics, check_mode, inverse_kinematics, mode_signs
+from .analysis.index import DesignIndex, ModeIndex, design_index
+from .analysis.loci import Loci, PositionGrid, compute_loci, global_index, position_grid
+from .analysis.orientation import MATRICES, OrientationOptimum, best_over_theta, reachable_theta_arcs
+from .analysis.symmetry import SYMMETRIES, Symmetry, apply_symmetry, mode_of_signs, symmetry_between
+from .analysis.table1 import PAPER_TABLE1, Table1, table1
+from .analysis.singularities import (
     Curves, constant_orientation_boundary, is_parallel_singular, is_serial_singular,
     leg_axes_meeting_point, orientation_margin, parallel_singularity_curves, workspace_boundary,
     workspace_margin,
 )
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: E402
 
 __all__ = [
     "Design", "RPRDesign", "RRRDesign", "PlanarDesign", "PAPER_DESIGN", "PHI",
@@ -64,14 +64,25 @@ __all__ = [
 ]
 
 # assembly modes (every direct-kinematics solution) and trajectories across working modes (issue 10)
-from .assembly import (  # noqa: E402
+from .motion.assembly import (  # noqa: E402
     AssemblyBatch, AssemblyModes, assembly_modes, assembly_modes_batch, solve_assembly,
 )
-from .direct import DirectKinematics, direct_kinematics, direct_kinematics_batch, fk_report  # noqa: E402
-from .paths import PathStudy, path_report, path_study, read_path_csv  # noqa: E402
+from .motion.direct import DirectKinematics, direct_kinematics, direct_kinematics_batch, fk_report  # noqa: E402
+from .motion.paths import PathStudy, path_report, path_study, read_path_csv  # noqa: E402
 
 __all__ += [
     "AssemblyModes", "AssemblyBatch", "assembly_modes", "solve_assembly", "assembly_modes_batch",
     "DirectKinematics", "direct_kinematics", "direct_kinematics_batch", "fk_report",
     "PathStudy", "path_study", "path_report", "read_path_csv",
 ]
+
+# the module paths before the layout in layers (prr3.loci, prr3.design, ...) keep working
+from . import _moved  # noqa: E402
+
+_moved.install()
+
+
+def __getattr__(name):
+    if name in _moved.MOVED:
+        return _moved.resolve(name)
+    raise AttributeError(f"module 'prr3' has no attribute {name!r}")

@@ -22,14 +22,13 @@ import time
 from pathlib import Path
 
 from . import checks
+from .checkout import FIGURE_DIR, NOTEBOOK_DIR, ROOT
 from .files import atomic_path, locked_dir, sweep_temporaries
+from .nbclean import WIDGET_VIEW, clean_notebook, coalesce_streams
 
 __all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "RULES", "notebooks", "notebook_parameters",
            "check_parameters", "check_design", "check_sizes", "check_out", "coalesce_streams", "clean_notebook", "reproduce", "WIDGET_VIEW"]
 
-ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOK_DIR = ROOT / "notebooks"
-FIGURE_DIR = ROOT / "figures"
 
 
 def _length(name, allow_none=False):
@@ -127,7 +126,7 @@ def check_parameters(pairs, nbs) -> dict:
 
 
 def _design(params):
-    from .design import Design
+    from .arch.design import Design
     return Design(**{k: params.get(k, v) for k, v in DESIGN_DEFAULTS.items()})
 
 
@@ -162,11 +161,11 @@ def check_design(params) -> None:
         return  # the paper's design
     import numpy as np
 
-    from .isotropy import isotropic_pose
-    from .jacobians import jacobians
-    from .kinematics import inverse_kinematics
-    from .loci import position_grid
-    from .orientation import best_over_theta
+    from .analysis.isotropy import isotropic_pose
+    from .motion.jacobians import jacobians
+    from .motion.kinematics import inverse_kinematics
+    from .analysis.loci import position_grid
+    from .analysis.orientation import best_over_theta
     d = _design(params)
     given = _given(params, DESIGN_DEFAULTS)
     w = d.R + d.r + d.l
@@ -207,7 +206,7 @@ def check_sizes(params) -> "checks.GridCost":
     GridCost
         Peak memory of the larger, time of both.
     """
-    from .loci import position_grid
+    from .analysis.loci import position_grid
     d = _design(params)
     n_theta = params.get("n_theta", GRID_DEFAULTS["n_theta"])
     total = None
@@ -240,53 +239,6 @@ def check_out(out) -> Path:
         if p == t or t in p.parents:
             raise ValueError(f"--out must not be inside {tracked.name}/ of the checkout, got {str(out)!r}")
     return p
-
-
-def coalesce_streams(outputs) -> list:
-    """Merge consecutive stream outputs of the same stream (stdout/stderr) into one.
-
-    The kernel flushes stdout on a timer, so where one cell's printed text is cut
-    into separate outputs depends on timing; merging makes the file deterministic
-    (nbval merges them the same way before comparing).
-    """
-    merged = []
-    for out in outputs:
-        if (out.get("output_type") == "stream" and merged
-                and merged[-1].get("output_type") == "stream" and merged[-1].get("name") == out.get("name")):
-            prev = merged[-1]
-            prev["text"] = "".join(prev["text"]) + "".join(out["text"])
-        else:
-            merged.append(out)
-    return merged
-
-
-#: MIME type of a live widget's view in a notebook output (holds a random model id).
-WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
-
-
-def clean_notebook(nb):
-    """Strip volatile metadata (papermill timestamps, paths, durations; execution times),
-    merge split stream outputs (see :func:`coalesce_streams`) and drop live widgets.
-
-    Live widgets are kept only as their text/plain description: the widget
-    view (a random model id) and the saved widget state (random ids, PNG
-    bytes) are dropped, so that two runs give the same file; the widgets come
-    back when the notebook is run in JupyterLab.
-    """
-    nb.metadata.pop("papermill", None)
-    nb.metadata.pop("widgets", None)
-    for cell in nb.cells:
-        cell.metadata.pop("papermill", None)
-        cell.metadata.pop("execution", None)
-        if cell.cell_type == "code":
-            cell["outputs"] = coalesce_streams(cell.get("outputs", []))
-            for out in cell.get("outputs", []):
-                out.get("metadata", {}).pop("papermill", None)
-                data = out.get("data")
-                if data is not None and WIDGET_VIEW in data:
-                    data.pop(WIDGET_VIEW)
-                    data["text/plain"] = "(interactive explorer: run this notebook in JupyterLab to use it)"
-    return nb
 
 
 def _cell_name(path: Path, error) -> str:
@@ -346,7 +298,7 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
     # the paper's design: figures are checked for overlapping labels as under the test suite.  A
     # parameter run draws other designs, whose labels may touch: it is not refused for that
     # (the figures' bytes do not depend on the check, see plotting.save_figure)
-    from .plotting import STRICT_LABELS_ENV
+    from .plotting.style import STRICT_LABELS_ENV
     strict_before = os.environ.get(STRICT_LABELS_ENV)  # put back afterwards: the caller's setting
     if params:
         os.environ.pop(STRICT_LABELS_ENV, None)

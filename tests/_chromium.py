@@ -1,7 +1,7 @@
 """Headless Chromium for the browser tests, driven by Playwright for Python.
 
 Playwright drives the system Chromium (Debian's ``chromium``, found by
-:func:`prr3.pdf.find_chromium`) through ``executable_path``: no browser is
+:func:`prr3.article.pdf.find_chromium`) through ``executable_path``: no browser is
 downloaded.  :func:`page` opens one page whose network is cut off: requests to
 127.0.0.1 (the test's own servers), ``file:``, ``data:`` and ``blob:`` URLs go
 through, anything else is aborted and recorded, so a test can assert that a
@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import pytest
 
-from prr3.pdf import find_chromium
+from prr3.article.pdf import find_chromium
 
 _LOCAL = re.compile(r"^(?:(?:https?|wss?)://(?:127\.0\.0\.1|localhost)(?::\d+)?(?:/|$)|file:|data:|blob:|about:)")
 

@@ -1,8 +1,8 @@
-"""The live explorer app: ``python -m prr3 app`` serves :class:`prr3.app.ExplorerApp` with Voilà.
+"""The live explorer app: ``python -m prr3 app`` serves :class:`prr3.explore.app.ExplorerApp` with Voilà.
 
 Without a browser: the one panel of controls drives both views (a change of
 mode or design reaches the pose and the map), and L is a design control like
-R, r, l (checked against :func:`prr3.explorer.position_report` on the design
+R, r, l (checked against :func:`prr3.explore.explorer.position_report` on the design
 it names).  In Chromium (Playwright, network cut off): start the server, open
 the page, change the working mode and the R slider through the page (a real
 <select> choice and a real key press on the slider) and check that the map's
@@ -26,8 +26,8 @@ import pytest
 import prr3
 
 from prr3 import Design, PAPER_DESIGN
-from prr3.app import ExplorerApp, app_notebook
-from prr3.explorer import explorer_loci, position_report
+from prr3.explore.app import ExplorerApp, app_notebook
+from prr3.explore.explorer import explorer_loci, position_report
 
 from _chromium import page, require_browser
 
@@ -78,7 +78,7 @@ def test_L_is_a_design_control():
 def test_app_notebook_builds_the_design():
     nb = app_notebook(Design(210.0, 90.0, 190.0, 150.0))
     code = [c.source for c in nb.cells if c.cell_type == "code"]
-    assert code == ["import prr3\nfrom prr3.app import ExplorerApp\n"
+    assert code == ["import prr3\nfrom prr3.explore.app import ExplorerApp\n"
                     "app = ExplorerApp(prr3.Design(R=210.0, r=90.0, l=190.0, L=150.0))\napp.widget"]
     assert "L=None))" in app_notebook(PAPER_DESIGN).cells[1].source
     rrr = app_notebook(prr3.RRRDesign(l1=120.0)).cells[1].source

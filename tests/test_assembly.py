@@ -1,4 +1,4 @@
-"""Every assembly mode: prr3.assembly (planar 3-RPR direct kinematics) and prr3.direct (3-PRR).
+"""Every assembly mode: prr3.motion.assembly (planar 3-RPR direct kinematics) and prr3.motion.direct (3-PRR).
 
 The facts checked are independent of the solver: the loop equations |C_i - B_i| = d_i
 evaluated directly, the round trip pose -> joints -> poses, a six-solution case
@@ -16,7 +16,7 @@ from scipy.optimize import root
 
 import prr3
 from conftest import random_reachable_poses
-from prr3.assembly import MERGE_TOL, RTOL, assembly_modes_batch, solve_assembly
+from prr3.motion.assembly import MERGE_TOL, RTOL, assembly_modes_batch, solve_assembly
 
 
 def rot(theta):

@@ -17,7 +17,7 @@ import pytest
 
 import prr3
 from prr3 import atlas as at
-from prr3.chunkcache import ChunkCache, result_key
+from prr3.atlas.chunkcache import ChunkCache, result_key
 from prr3.cli import main
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -218,7 +218,7 @@ def test_benchmark_quick_runs(tmp_path):
 
 
 def test_pareto_mask():
-    from prr3.pareto import pareto_mask
+    from prr3.atlas.pareto import pareto_mask
     a = np.array([1.0, 2.0, 3.0, 2.0, 1.0, np.nan, 3.0])
     b = np.array([3.0, 2.0, 1.0, 1.0, 3.0, 9.0, 1.0])
     # (2, 1) is beaten by (2, 2); equal points (1, 3) and (3, 1) are kept; NaN is out and dominates nothing

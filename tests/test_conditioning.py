@@ -71,7 +71,7 @@ def test_B_is_the_plain_ratio_not_its_square_root(rng):
 
 def test_top_root_polynomial():
     """The polynomial replacing 2 cos(arccos(x) / 3) in the closed form (no trig calls)."""
-    from prr3.conditioning import _top_root
+    from prr3.engine.conditioning import _top_root
     x = np.linspace(-1.0, 1.0, 20001)
     ref = 2 * np.cos((np.pi - 2 * np.arcsin(np.sqrt(1 + x) / np.sqrt(2))) / 3)
     got = np.array([_top_root(v) for v in x])

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 import prr3
-from prr3.aspects import aspect_sign, best_over_theta_in_aspect
-from prr3.protocols import Protocol, ProtocolResult, offset_grid, sampled_conditions, scan_protocols
-from prr3.quadrature import cell_weights, index_convergence, subgrid, weighted_index
-from prr3.scale import scale_case, workspace_extent
+from prr3.analysis.aspects import aspect_sign, best_over_theta_in_aspect
+from prr3.analysis.protocols import Protocol, ProtocolResult, offset_grid, sampled_conditions, scan_protocols
+from prr3.analysis.quadrature import cell_weights, index_convergence, subgrid, weighted_index
+from prr3.analysis.scale import scale_case, workspace_extent
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +156,7 @@ def test_table1_reuses_given_exact_loci(loci10):
 
 
 def test_vectorised_reachability_matches_the_arcs(design, rng):
-    from prr3.quadrature import reachable_positions
+    from prr3.analysis.quadrature import reachable_positions
     x, y = rng.uniform(-300, 300, (2, 4000))
     ref = prr3.best_over_theta(design, x, y, modes=1, n_theta=8).reachable
     np.testing.assert_array_equal(reachable_positions(design, x, y), ref)

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import prr3
-from prr3.clearance import position_clearance, singularity_clearance, theta_clearance
-from prr3.isotropy import isotropic_orientations
+from prr3.analysis.clearance import position_clearance, singularity_clearance, theta_clearance
+from prr3.analysis.isotropy import isotropic_orientations
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def test_no_isotropic_orientation_is_missed(design, iso1):
 
 
 def test_mode5_is_the_reflection_of_mode1(design, iso1):
-    """The reflection in x = 0 maps mode 1 onto mode 5 and theta onto 2 pi/3 - theta (prr3.symmetry)."""
+    """The reflection in x = 0 maps mode 1 onto mode 5 and theta onto 2 pi/3 - theta (prr3.analysis.symmetry)."""
     iso5 = isotropic_orientations(design, 5)
     img = sorted(math.remainder(2 * math.pi / 3 - o.theta, 2 * math.pi) for o in iso1)
     np.testing.assert_allclose(sorted(o.theta for o in iso5), img, atol=1e-7)

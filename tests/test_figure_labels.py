@@ -7,7 +7,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import prr3  # noqa: E402
-from prr3.boundary import boundary_curves, exact_margin  # noqa: E402
+from prr3.analysis.boundary import boundary_curves, exact_margin  # noqa: E402
 from prr3.plotting import (STRICT_LABELS_ENV, draw_manipulator, save_figure, text_overlaps,  # noqa: E402
                            upright_clabels)
 
@@ -99,7 +99,7 @@ def test_exact_margin_bounds_the_sampled_one(design, rng):
 
 
 def test_boundary_is_one_closed_curve_through_the_lower_vertex(design):
-    from prr3.scale import workspace_extent
+    from prr3.analysis.scale import workspace_extent
     curves = boundary_curves(design, step=2.0)
     assert len(curves) == 1
     c = curves.lines[0]

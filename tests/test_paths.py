@@ -1,4 +1,4 @@
-"""Trajectories across working modes (prr3.paths): singularities met, conditioning along the
+"""Trajectories across working modes (prr3.motion.paths): singularities met, conditioning along the
 path, the best mode, and the CSV reader's errors."""
 import json
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import prr3
-from prr3.conditioning import inverse_condition_svd
+from prr3.engine.conditioning import inverse_condition_svd
 
 
 def segment(p0, p1, n=81):

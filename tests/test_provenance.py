@@ -1,7 +1,7 @@
 from importlib import metadata
 
 import prr3
-from prr3.provenance import PACKAGES, provenance, versions
+from prr3.article.provenance import PACKAGES, provenance, versions
 
 
 def test_versions_are_the_installed_ones():

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from prr3.shape import elongation
+from prr3.analysis.shape import elongation
 
 
 def test_ellipse_elongation_is_its_axis_ratio():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import prr3
-from prr3.singularities import arc_start_pose, first_restricted_position, parallel_singularity_on_line
+from prr3.analysis.singularities import arc_start_pose, first_restricted_position, parallel_singularity_on_line
 
 
 def test_parallel_singularity_on_line_is_a_root_with_concurrent_axes(design):

@@ -27,12 +27,12 @@ import nbformat
 import pytest
 
 from prr3 import __version__
-from prr3.mathml import UnsupportedTeX, math_alphanumeric, split_tag_label, tex_to_mathml
+from prr3.article.mathml import UnsupportedTeX, math_alphanumeric, split_tag_label, tex_to_mathml
 from prr3.reproduce import FIGURE_DIR, NOTEBOOK_DIR, ROOT
-from prr3.htmltable import table_html
-from prr3.pdf import build_pdf
-from prr3.readme import readme_figure_table
-from prr3.site import TITLE, build_site
+from prr3.article.htmltable import table_html
+from prr3.article.pdf import build_pdf
+from prr3.article.readme import readme_figure_table
+from prr3.article.site import TITLE, build_site
 
 from _chromium import page, require_browser
 
@@ -322,7 +322,7 @@ def test_tex_to_mathml():
 
 
 def test_every_formula_of_the_notebooks_converts():
-    from prr3.site import _markdown
+    from prr3.article.site import _markdown
     md = _markdown()
     n = 0
     for p in sorted(NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb")):

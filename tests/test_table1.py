@@ -7,7 +7,7 @@ import sys
 import pytest
 
 import prr3
-from prr3.table1 import Table1
+from prr3.analysis.table1 import Table1
 
 MATRIX_KEYS = {"A_bar", "B", "K_bar"}
 ENTRY_KEYS = {"paper", "paper_protocol", "exact"}

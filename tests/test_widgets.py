@@ -1,4 +1,4 @@
-"""The explorer: pure functions (prr3.explorer) and the widgets driven by setting their values."""
+"""The explorer: pure functions (prr3.explore.explorer) and the widgets driven by setting their values."""
 from __future__ import annotations
 
 import math
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import prr3
-from prr3.explorer import (EXPLORER_N_THETA, EXPLORER_STEP, draw_map, draw_pose, explorer_loci, pose_report,
+from prr3.explore.explorer import (EXPLORER_N_THETA, EXPLORER_STEP, draw_map, draw_pose, explorer_loci, pose_report,
                            position_report)
-from prr3.widgets import MapExplorer, PoseExplorer, explorer, mode_options
+from prr3.explore.widgets import MapExplorer, PoseExplorer, explorer, mode_options
 
 
 def _texts(ax):

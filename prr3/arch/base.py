@@ -4,19 +4,19 @@ An architecture is a symmetric planar three-DOF parallel manipulator with three
 identical legs from base points A_i to platform points C_i.  It supplies, in one
 module (see ``prr.py``, ``rpr.py``, ``rrr.py``):
 
-* a design class (a frozen dataclass of lengths, :class:`prr3.design.PlanarDesign`);
+* a design class (a frozen dataclass of lengths, :class:`prr3.arch.design.PlanarDesign`);
 * ``geometry(design)``: the per-leg constants its compiled functions read,
   an array of shape (3, k);
 * ``leg(G, i, cx, cy, clamp)``, compiled (numba, ``inline="always"``): leg i's
   inverse kinematics for the platform point C_i = (cx, cy), returning
-  ``(slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1)`` (see :mod:`prr3.posekernel`):
+  ``(slack, w0x, w0y, w1x, w1y, m0, m1, q0, q1)`` (see :mod:`prr3.engine.posekernel`):
   reachable iff ``slack >= 0``; in the branch of sign sigma the Jacobian vector
   ``w_i = w0 + sigma w1``, the diagonal entry of B ``m_i = m0 + sigma m1`` and the
   actuated joint coordinate ``q_i = q0 + sigma q1``.  With ``clamp > 0`` a leg within
   that relative tolerance beyond the end of its range is put exactly at the end;
 * ``arc(G, i, x, y, r, phi_i)``, compiled: the coefficients ``(c0, amp, delta, lo,
   hi)`` of leg i's reachability ``lo <= c0 + amp cos(theta + delta) <= hi`` at the
-  position (x, y) (see :mod:`prr3.arcs`);
+  position (x, y) (see :mod:`prr3.engine.arcs`);
 * its working modes (sign vectors of (m_1, m_2, m_3) it can take).
 
 Everything downstream (Jacobians, conditioning, the exact optimum over theta, loci,
@@ -24,14 +24,15 @@ index, command line) is written once over this interface.
 """
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
+from .design import PHI
+from .registry import architecture_of
 
-__all__ = ["Architecture", "MODES", "register", "get", "names", "architecture_of"]
+__all__ = ["Architecture", "MODES", "geometry_tuple"]
 
 #: Sign vectors (sign m_1, sign m_2, sign m_3) of working modes 1..8 (row k-1 is mode k).
 MODES = np.array(
@@ -108,62 +109,9 @@ class Architecture:
             raise ValueError(f"{why}, got {mode!r}")
         return a.astype(np.int64)
 
-    @property
-    def kernels(self):
-        """The compiled kernels of this architecture (generated on first use, cached on disk)."""
-        return _kernels(self)
-
-
-_REGISTRY: dict = {}
-_KERNELS: dict = {}
-
-
-def register(arch: Architecture) -> Architecture:
-    """Add an architecture to the registry (the one line a new architecture module needs)."""
-    if arch.name in _REGISTRY:
-        raise ValueError(f"architecture {arch.name!r} is registered twice")
-    _REGISTRY[arch.name] = arch
-    return arch
-
-
-def names() -> tuple:
-    """The registered architectures' names, in registration order."""
-    return tuple(_REGISTRY)
-
-
-def get(name: str) -> Architecture:
-    """The architecture called ``name`` (e.g. ``"3-RRR"``)."""
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise ValueError(f"arch must be one of {', '.join(_REGISTRY)}, got {name!r}") from None
-
-
-def architecture_of(design) -> Architecture:
-    """The architecture of a design object (TypeError if it is not a prr3 design)."""
-    arch = _REGISTRY.get(getattr(type(design), "ARCH", None))
-    if arch is None or not isinstance(design, arch.design):
-        raise TypeError(f"design must be a prr3 design ({', '.join(a.design.__name__ for a in _REGISTRY.values())}), "
-                        f"got {type(design).__name__}")
-    return arch
-
-
-def _kernels(arch: Architecture):
-    k = _KERNELS.get(arch.name)
-    if k is None:
-        from .. import optimiser, posekernel
-        from ..template import specialise
-        tag = "".join(ch for ch in arch.name if ch.isalnum())
-        k = specialise(tag, (posekernel, optimiser),
-                       {"LEG": arch.leg, "ARC": arch.arc, "ANGULAR": arch.angular_joints},
-                       depends=(sys.modules[arch.module],) if arch.module else ())
-        _KERNELS[arch.name] = k
-    return k
-
 
 def geometry_tuple(design):
     """``(G, r, -1/L, cos phi, sin phi)``: what the compiled kernels read of a design."""
-    from ..design import PHI
     arch = architecture_of(design)
     G = np.ascontiguousarray(arch.geometry(design), dtype=np.float64)
     return (G, float(design.r), -1.0 / design.L, np.cos(PHI), np.sin(PHI))

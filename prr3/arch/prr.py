@@ -20,8 +20,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..design import PHI, Design
-from .base import Architecture, register
+from .design import PHI, Design
+from .base import Architecture
+from .registry import register
 
 __all__ = ["ARCHITECTURE", "Design"]
 

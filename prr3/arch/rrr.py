@@ -26,9 +26,10 @@ from typing import ClassVar
 import numpy as np
 from numba import njit
 
-from ..arcs import distance_arc
-from ..design import PlanarDesign
-from .base import Architecture, register
+from .annulus import distance_arc
+from .design import PlanarDesign
+from .base import Architecture
+from .registry import register
 
 __all__ = ["ARCHITECTURE", "RRRDesign"]
 

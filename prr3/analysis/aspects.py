@@ -1,0 +1,227 @@
+"""Aspects: the best orientation restricted to one sign of det A.
+
+Within a working mode, the parallel singularity det A = 0 cuts the reachable
+poses (x, y, theta) into regions of constant sign of det A; the connected ones
+are the manipulator's *aspects*.  A trajectory cannot leave its aspect without
+crossing a parallel singularity, where control is lost (section 2.2).  The
+loci of :func:`prr3.best_over_theta` take the best orientation over every
+reachable theta, whichever side of det A = 0 it lies on; here theta is
+restricted to the side of a reference pose (by default the isotropic pose),
+i.e. to sign(det A) = s.  (This is the union of the aspects of that sign, not
+one connected aspect: for the paper's design the distinction does not arise
+at the grid's resolution, since each position's theta range of one sign is what
+a planner at fixed P can use.)
+
+Built on the public API (no new compiled kernel): at every position the
+reachable theta are sampled on ``n_theta`` orientations (:func:`prr3.inverse_conditions`),
+the arc ends of :func:`prr3.reachable_theta_arcs` are added (where the optimum of
+A_bar often is), and the best sample of each matrix is refined by a golden-section
+search over its neighbouring samples, all positions at once.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..arch.design import Design
+from .isotropy import ISOTROPIC_THETA
+from ..motion.jacobians import inverse_conditions, jacobians
+from ..motion.kinematics import check_mode
+from .orientation import MATRICES, best_over_theta, reachable_theta_arcs
+
+__all__ = ["aspect_sign", "AspectOptimum", "best_over_theta_in_aspect"]
+
+_END_INSET = 1e-12   # rad: arc ends are evaluated this far inside the arc (m_i ~ 1e-4 mm there)
+_GOLDEN = 0.6180339887498949
+
+
+def aspect_sign(design: Design, mode: int, x: float = 0.0, y: float = 0.0,
+                theta: float = ISOTROPIC_THETA) -> int:
+    """Sign (+1 or -1) of det A at a reference pose (default: the isotropic pose).
+
+    Raises ValueError if the pose is unreachable or singular (det A = 0).
+    """
+    check_mode(mode)
+    d = float(jacobians(design, x, y, theta, int(mode)).det_A)
+    if not np.isfinite(d) or d == 0.0:
+        raise ValueError(f"reference pose (x={x}, y={y}, theta={theta}) of mode {mode} is unreachable or "
+                         "singular: it defines no aspect")
+    return 1 if d > 0 else -1
+
+
+@dataclass(frozen=True)
+class AspectOptimum:
+    """Best 1/kappa over theta at a batch of positions (shape ``S``), per working mode.
+
+    Attributes
+    ----------
+    modes : tuple of int
+    signs : tuple of int        sign of det A the restricted optimum is taken in, per mode.
+    best : ndarray, shape S + (n_modes, 3)
+        Best 1/kappa of (A_bar, B, K_bar) over reachable theta with sign(det A) = signs[mode];
+        NaN where no such theta is reachable.
+    theta : ndarray, shape S + (n_modes, 3)   the orientation giving it, rad.
+    best_any : ndarray, shape S + (n_modes, 3)
+        The same without the restriction (both signs of det A), by the same sampling.
+    in_aspect : ndarray of bool, shape S + (n_modes,)   some theta of that sign is reachable.
+    reachable : ndarray of bool, shape S               some theta is reachable.
+    """
+
+    modes: tuple
+    signs: tuple
+    best: np.ndarray
+    theta: np.ndarray
+    best_any: np.ndarray
+    in_aspect: np.ndarray
+    reachable: np.ndarray
+
+    def value(self, matrix: str, mode: int, restricted: bool = True) -> np.ndarray:
+        """Best 1/kappa of ``matrix`` in ``mode`` (restricted to the aspect or not), shape S."""
+        arr = self.best if restricted else self.best_any
+        return arr[..., self.modes.index(mode), MATRICES.index(matrix)]
+
+    def other_side(self, matrix: str, mode: int, tol: float = 1e-9) -> np.ndarray:
+        """Where the unrestricted optimum lies across det A = 0 (beats the restricted one by > tol)."""
+        a = self.value(matrix, mode, restricted=False)
+        b = np.nan_to_num(self.value(matrix, mode), nan=-1.0)
+        return np.isfinite(a) & (a > b + tol)
+
+
+def _arc_candidates(design: Design, xs, ys):
+    """Per position: arc ends (just inside each arc) and arc midpoints, as (N, K) arrays of
+    orientations (NaN padded) and of refinement half-widths (0 for an end: kept as is;
+    half the arc for a midpoint, so that an arc narrower than the sampling is still searched)."""
+    rows = []
+    for x, y in zip(xs, ys):
+        row = []
+        for a, b in reachable_theta_arcs(design, x, y):
+            if b - a < 2 * math.pi - 1e-9:
+                row += [(a + _END_INSET, 0.0), (b - _END_INSET, 0.0), (0.5 * (a + b), 0.5 * (b - a))]
+        rows.append(row)
+    k = max([len(r) for r in rows] + [1])
+    th = np.full((len(rows), k), np.nan)
+    hw = np.zeros((len(rows), k))
+    for i, r in enumerate(rows):
+        if r:
+            th[i, :len(r)], hw[i, :len(r)] = np.array(r).T
+    return th, hw
+
+
+def _values(design, xs, ys, th, mode, sign):
+    """1/kappa (N, M, 3) at (xs[:, None], ys[:, None], th); -1 where unreachable or where
+    det A has not the sign ``sign`` (scalar or shape (N,); 0 allows both signs)."""
+    ok_th = np.isfinite(th)
+    c = inverse_conditions(design, xs[:, None], ys[:, None], np.where(ok_th, th, 0.0), mode)
+    v = np.stack([c.A_bar, c.B, c.K_bar], axis=-1)
+    sign = np.broadcast_to(np.asarray(sign), xs.shape)[:, None]
+    good = c.reachable & ok_th & ((sign == 0) | (np.sign(c.det_A) == sign))
+    return np.where(good[..., None], np.nan_to_num(v, nan=-1.0), -1.0)
+
+
+def _golden_max(design, xs, ys, mode, sign, q, lo, hi, iters=32):
+    """Vectorised golden-section maximisation over [lo, hi] of the 1/kappa of matrix q[n]
+    at position n (all arrays of shape (N,)).
+
+    Both interior points are re-evaluated at every step (one call of
+    :func:`prr3.inverse_conditions` on 2N poses): simpler than reusing one, and
+    the cost is small next to the sampling.  32 steps shrink the bracket by 0.618^32 = 2e-7
+    (about 1e-9 rad for a one-sample bracket; a smooth maximum is then exact to ~1e-16).
+    """
+    a, b = lo.copy(), hi.copy()
+    rows = np.arange(xs.size)
+    x2, y2, s2 = np.concatenate([xs, xs]), np.concatenate([ys, ys]), np.concatenate([sign, sign])
+    q2 = np.concatenate([q, q])
+    r2 = np.arange(2 * xs.size)
+    for _ in range(iters):
+        c = b - _GOLDEN * (b - a)
+        d = a + _GOLDEN * (b - a)
+        f = _values(design, x2, y2, np.concatenate([c, d])[:, None], mode, s2)[r2, 0, q2]
+        left = f[:xs.size] >= f[xs.size:]      # a maximum lies in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+    t = 0.5 * (a + b)
+    return t, _values(design, xs, ys, t[:, None], mode, sign)[rows, 0, q]
+
+
+def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_theta: int = 360,
+                              refine: bool = True) -> AspectOptimum:
+    """Best 1/kappa over the orientations of one sign of det A, at positions (x, y).
+
+    Parameters
+    ----------
+    design : Design
+    x, y : array_like       positions of P, mm (broadcast together, shape S).
+    modes : sequence of int working modes 1..8.
+    signs : sequence of int, optional
+        Sign of det A to keep, per mode (+1 or -1); default: the sign at the
+        isotropic pose of each mode (:func:`aspect_sign`).
+    n_theta : int           samples of theta on [-pi, pi) (>= 36).
+    refine : bool           golden-section refinement of the best sample (else the
+                            samples and arc ends only).
+
+    Returns
+    -------
+    AspectOptimum
+    """
+    modes = tuple(int(m) for m in np.atleast_1d(check_mode(modes)).ravel())
+    if signs is None:
+        signs = tuple(aspect_sign(design, m) for m in modes)
+    signs = tuple(int(s) for s in signs)
+    if len(signs) != len(modes) or any(s not in (-1, 1) for s in signs):
+        raise ValueError(f"signs must hold +1 or -1 for each of the {len(modes)} modes, got {signs!r}")
+    n_theta = int(n_theta)
+    if n_theta < 36:
+        raise ValueError(f"n_theta must be an integer >= 36, got {n_theta!r}")
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    shape = x.shape
+    xs, ys = x.reshape(-1), y.reshape(-1)
+    n = xs.size
+    # reachability from the compiled closed form (cheap); the arcs only where reachable
+    reach = best_over_theta(design, xs, ys, modes=1, n_theta=8, method="exact").reachable.copy()
+    th = -math.pi + 2 * math.pi * np.arange(n_theta) / n_theta
+    dth = 2 * math.pi / n_theta
+    best = np.full((n, len(modes), 3), np.nan)
+    theta = np.full((n, len(modes), 3), np.nan)
+    best_any = np.full((n, len(modes), 3), np.nan)
+    inside = np.zeros((n, len(modes)), dtype=bool)
+    r = np.flatnonzero(reach)
+    xr, yr = xs[r], ys[r]
+    arc_th, arc_hw = _arc_candidates(design, xr, yr)
+    cand_th = np.concatenate([np.broadcast_to(th, (r.size, n_theta)), arc_th], axis=1)
+    cand_hw = np.concatenate([np.full((r.size, n_theta), dth), arc_hw], axis=1)
+    nr = r.size
+    for k, (mode, sgn) in enumerate(zip(modes, signs)):
+        ok_th = np.isfinite(cand_th)
+        c = inverse_conditions(design, xr[:, None], yr[:, None], np.where(ok_th, cand_th, 0.0), mode)
+        v = np.where((c.reachable & ok_th)[..., None],
+                     np.nan_to_num(np.stack([c.A_bar, c.B, c.K_bar], axis=-1), nan=-1.0), -1.0)
+        same = (np.sign(c.det_A) == sgn)[..., None]
+        # restricted (row block 0) and unrestricted (row block 1) best candidates, (2, Nr, 3)
+        vv = np.stack([np.where(same, v, -1.0), v])
+        j = np.argmax(vv, axis=2)
+        vb = np.take_along_axis(vv, j[:, :, None, :], axis=2)[:, :, 0, :]
+        tb = np.take_along_axis(np.broadcast_to(cand_th, (2,) + cand_th.shape), j, axis=2)
+        if refine:
+            # every (block, position, matrix) whose best is a sample or an arc midpoint is
+            # refined over its neighbourhood; an arc end is kept as it is
+            hw = np.take_along_axis(np.broadcast_to(cand_hw, (2,) + cand_hw.shape), j, axis=2)
+            sel = (vb > 0) & (hw > 0)
+            blk, pos, q = np.nonzero(sel)
+            if blk.size:
+                t0, h0 = tb[blk, pos, q], hw[blk, pos, q]
+                sgn_rows = np.where(blk == 0, sgn, 0)
+                tr, fr = _golden_max(design, xr[pos], yr[pos], mode, sgn_rows, q, t0 - h0, t0 + h0)
+                better = fr > vb[blk, pos, q]
+                vb[blk[better], pos[better], q[better]] = fr[better]
+                tb[blk[better], pos[better], q[better]] = tr[better]
+        vb = np.where(vb >= 0, vb, np.nan)
+        best[r, k] = vb[0]
+        theta[r, k] = np.where(np.isfinite(vb[0]), np.mod(tb[0] + math.pi, 2 * math.pi) - math.pi, np.nan)
+        inside[r, k] = np.isfinite(vb[0, :, 1])
+        best_any[r, k] = vb[1]
+    return AspectOptimum(modes=modes, signs=signs, best=best.reshape(shape + (len(modes), 3)),
+                         theta=theta.reshape(shape + (len(modes), 3)),
+                         best_any=best_any.reshape(shape + (len(modes), 3)),
+                         in_aspect=inside.reshape(shape + (len(modes),)), reachable=reach.reshape(shape))

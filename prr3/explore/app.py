@@ -1,0 +1,233 @@
+"""The live explorer as a web application: ``python -m prr3 app`` (``make app``).
+
+The two views of :mod:`prr3.explore.widgets` (the manipulator at a pose, the
+isoconditioning map) under one panel of controls -- design R, r, l and L,
+working mode, pose x, y, theta, matrix -- served by Voilà on
+``http://127.0.0.1:PORT/``: a reader moves sliders and menus in the browser
+and never sees code.  Voilà runs a Jupyter kernel per page, so the views are
+the very objects the notebook explorer (chapter 7) uses; the maps update in
+about 0.25 s after a change of design or mode on this project's two-core
+machine (budget 0.5 s, measured in a browser by tests/test_app.py).
+
+Nothing is loaded from the network: ipywidgets' scripts and styles ship with
+the Voilà and ipywidgets packages, and the ``prr3`` Voilà template written by
+:func:`write_template` drops the two Font Awesome stylesheet links that Voilà's
+``lab`` template takes from a CDN (Voilà bundles the same CSS).
+
+:class:`ExplorerApp` is the page's content and can be used in any notebook;
+:func:`serve` writes the page's notebook and the template into a temporary
+folder and runs Voilà on it until interrupted.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from ..arch.design import PAPER_DESIGN
+from ..analysis.isotropy import ISOTROPIC_THETA
+from .widgets import MapExplorer, PoseExplorer
+
+__all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve"]
+
+#: Voilà's usual port.
+DEFAULT_PORT = 8866
+TEMPLATE = "prr3"
+
+
+class _PoseView(PoseExplorer):
+    def set_L(self, L):
+        """Use the normalising length ``L`` (mm), or ``sqrt(2) r`` when None; redraw."""
+        self._fixed_L = None if L is None else float(L)
+        self.refresh()
+
+
+class _MapView(MapExplorer):
+    def set_L(self, L):
+        """Use the normalising length ``L`` (mm), or ``sqrt(2) r`` when None; redraw (recomputes the loci)."""
+        self._fixed_L = None if L is None else float(L)
+        self.refresh()
+
+
+class ExplorerApp:
+    """Both explorer views under one panel of controls.
+
+    Parameters
+    ----------
+    design : any prr3 design   initial lengths (3-PRR: R, r, l) and L (mm).  ``L`` follows ``sqrt(2) r`` unless the design
+                         sets another value.
+    x, y : float         initial position of P, mm.   theta : float   rad (default pi/3).
+    mode : int           initial working mode 1..8.   matrix : {"A_bar", "B", "K_bar"}
+
+    Attributes
+    ----------
+    widget : ipywidgets.HBox    the page: controls on the left, the pose and the map on the right.
+    pose, map : the views (:class:`prr3.explore.widgets.PoseExplorer`, :class:`prr3.explore.widgets.MapExplorer`).
+    controls : dict             the displayed controls by name: R, r, l, L_auto, L, mode, x, y,
+                                theta, matrix.  Each carries the CSS class ``prr3-control-NAME``;
+                                the pictures carry ``prr3-pose-image`` and ``prr3-map-image``.
+    """
+
+    def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0,
+                 theta: float = ISOTROPIC_THETA, mode: int = 1, matrix: str = "A_bar"):
+        import ipywidgets as w
+
+        self.map = _MapView(design, x, y, mode, matrix)
+        self.pose = _PoseView(design, x, y, theta, mode)
+        # the map's controls are the ones shown; the pose view follows them.  The map is the
+        # slow view (its loci are recomputed on a change of design or mode): its own observer
+        # runs first, the link's second, so the map is redrawn before the pose
+        names = design.parameter_names()
+        for k in ("x", "y", "mode") + names:
+            w.link((self.map.controls[k], "value"), (self.pose.controls[k], "value"))
+        auto = math.isclose(design.L, math.sqrt(2.0) * design.r)
+        self.L_auto = w.Checkbox(value=auto, description="L = \u221a2 r", indent=False,
+                                 layout=w.Layout(width="340px"))
+        self.L = w.FloatSlider(value=design.L, min=10.0, max=600.0, step=1.0, description="L (mm)",
+                               readout_format=".1f", continuous_update=False, disabled=auto,
+                               style={"description_width": "70px"}, layout=w.Layout(width="340px"))
+        self._syncing = False
+        self.L_auto.observe(self._auto_changed, names="value")
+        self.L.observe(self._L_changed, names="value")
+        self.map.controls["r"].observe(self._r_changed, names="value")
+        c = self.map.controls
+        self.controls = {**{n: c[n] for n in names}, "L_auto": self.L_auto, "L": self.L,
+                         "mode": c["mode"], "x": c["x"], "y": c["y"], "theta": self.pose.controls["theta"],
+                         "matrix": c["matrix"]}
+        for name, ctl in self.controls.items():
+            ctl.add_class(f"prr3-control-{name}")
+        self.pose.image.add_class("prr3-pose-image")
+        self.map.image.add_class("prr3-map-image")
+
+        def head(text):
+            return w.HTML(f"<h4 style='margin: 10px 0 2px'>{text}</h4>")
+
+        panel = w.VBox([head(f"Design of the {design.ARCH} (mm)")] + [c[n] for n in names] + [self.L_auto, self.L,
+                        head("Working mode"), c["mode"],
+                        head("Pose"), c["x"], c["y"], self.pose.controls["theta"],
+                        head("Map"), c["matrix"]], layout=w.Layout(min_width="350px"))
+        views = w.HBox([w.VBox([self.pose.image, self.pose.html]), w.VBox([self.map.image, self.map.html])],
+                       layout=w.Layout(flex_flow="row wrap"))
+        self.widget = w.HBox([panel, views])
+
+    def _set_L(self, L):
+        self.map.set_L(L)
+        self.pose.set_L(L)
+
+    def _auto_changed(self, change):
+        self.L.disabled = bool(change["new"])
+        if change["new"]:
+            self._show_auto_L()
+            self._set_L(None)
+        else:
+            self._set_L(self.L.value)
+
+    def _L_changed(self, change):
+        if not self._syncing and not self.L_auto.value:
+            self._set_L(change["new"])
+
+    def _r_changed(self, change):
+        if self.L_auto.value:
+            self._show_auto_L()
+
+    def _show_auto_L(self):
+        # the slider shows sqrt(2) r while it is not in use; moving it there redraws nothing
+        self._syncing = True
+        try:
+            self.L.value = min(self.L.max, max(self.L.min, math.sqrt(2.0) * self.map.controls["r"].value))
+        finally:
+            self._syncing = False
+
+
+def app_notebook(design=PAPER_DESIGN):
+    """The notebook Voilà serves: a title, a line of help and one cell showing :class:`ExplorerApp`."""
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    L = "None" if math.isclose(design.L, math.sqrt(2.0) * design.r) else repr(float(design.L))
+    nb.cells = [
+        nbformat.v4.new_markdown_cell(
+            f"## The {design.ARCH} manipulator: pose and isoconditioning map\n\n"
+            "Move a slider (the views update when you release it) or choose a working mode or a matrix. "
+            "Left: the manipulator at the pose (x, y, θ) with its inverse condition numbers 1/κ; "
+            "right: the best 1/κ over θ at every position of a 10 mm grid, the current position starred. "
+            "Changing the design or the mode recomputes the map."),
+        nbformat.v4.new_code_cell(
+            f"import prr3\nfrom prr3.explore.app import ExplorerApp\n"
+            f"app = ExplorerApp(prr3.{type(design).__name__}("
+            + ", ".join(f"{n}={float(getattr(design, n))!r}" for n in design.parameter_names())
+            + f", L={L}))\napp.widget"),
+    ]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    return nb
+
+
+_INDEX = """{%- extends 'lab/index.html.j2' -%}
+{#- Voila's lab template, without the two Font Awesome links to a CDN (Voila bundles that CSS) -#}
+{%- block notebook_css -%}
+{%- set voila_css = super() -%}
+{{ voila_css | replace('<link rel="stylesheet" href="https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@^5/css/all.min.css" type="text/css" />', '') | replace('<link rel="stylesheet" href="https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@^5/css/v4-shims.min.css" type="text/css" />', '') }}
+{%- endblock notebook_css -%}
+"""
+
+
+def write_template(root) -> Path:
+    """Write the ``prr3`` Voilà template under ``root/voila/templates/prr3``; return ``root``.
+
+    Put ``root`` on ``JUPYTER_PATH`` and pass ``--template=prr3`` to Voilà.
+    """
+    d = Path(root) / "voila" / "templates" / TEMPLATE
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "conf.json").write_text(json.dumps({"base_template": "lab"}) + "\n", encoding="utf-8")
+    (d / "index.html.j2").write_text(_INDEX, encoding="utf-8")
+    return Path(root)
+
+
+def voila_command(notebook, port: int = DEFAULT_PORT, open_browser: bool = False) -> list:
+    """The Voilà command line serving ``notebook`` on 127.0.0.1:``port``."""
+    cmd = [sys.executable, "-m", "voila", str(notebook), f"--port={int(port)}", "--Voila.ip=127.0.0.1",
+           f"--template={TEMPLATE}", "--theme=light", "--Voila.port_retries=0"]
+    if not open_browser:
+        cmd.append("--no-browser")
+    return cmd
+
+
+def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = False) -> int:
+    """Serve the explorer on ``http://127.0.0.1:port/`` until interrupted (Ctrl-C); return Voilà's status.
+
+    Parameters
+    ----------
+    design : any prr3 design   the initial design.
+    port : int          TCP port on 127.0.0.1 (1..65535).
+    open_browser : bool open the page in the default browser.
+    """
+    import importlib.util
+    if importlib.util.find_spec("voila") is None:
+        raise ValueError("app: Voila is not installed (pip install -r requirements.txt)")
+    import nbformat
+    with tempfile.TemporaryDirectory(prefix="prr3-app-") as tmp:
+        nb_path = Path(tmp) / "prr3-explorer.ipynb"
+        nbformat.write(app_notebook(design), nb_path)
+        write_template(Path(tmp) / "jupyter")
+        env = dict(os.environ)
+        env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(Path(tmp) / "jupyter"), env.get("JUPYTER_PATH")) if p)
+        print(f"prr3 app: serving the explorer on http://127.0.0.1:{port}/ (Ctrl-C stops it)", file=sys.stderr)
+        proc = subprocess.Popen(voila_command(nb_path, port, open_browser), cwd=tmp, env=env)
+        # SIGTERM to this process stops Voila too (which stops its kernels); Ctrl-C reaches
+        # Voila by itself (same process group), and this process waits for it to finish
+        previous = signal.signal(signal.SIGTERM, lambda signum, frame: proc.terminate())
+        try:
+            while True:
+                try:
+                    return proc.wait()
+                except KeyboardInterrupt:
+                    continue
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()

@@ -1,0 +1,252 @@
+"""The interactive explorer: ipywidgets controls over :mod:`prr3.explore.explorer`.
+
+Two views, each a row of controls beside a picture (an ``ipywidgets.Image``
+holding the PNG of a matplotlib figure) and a text block (``ipywidgets.HTML``).
+Every control's change calls the view's plain ``refresh`` method, so tests
+drive a view by setting widget values, without a kernel or a browser.  (The
+picture is an Image widget rather than an ``interactive``'s Output widget:
+papermill/nbclient can stall on Output-widget capture while executing a
+notebook, and the Image keeps no pyplot state.)
+
+* :class:`PoseExplorer` -- sliders x, y, theta, the working mode and the
+  design's lengths (3-PRR: R, r, l; any architecture: its parameters); draws the
+  manipulator and prints 1/kappa of A_bar, B, K_bar, det A and whether the pose is
+  reachable.
+* :class:`MapExplorer` -- the isoconditioning map of a chosen matrix and mode
+  at the current design (recomputed when the design changes, cached
+  otherwise), with the current position (x, y) marked.
+
+:func:`explorer` shows both, their common controls linked.  After each update
+the figure drawn, its PNG and the text shown are kept in ``.figure``, ``.png``
+and ``.text``; ``.seconds`` is how long the update took.
+"""
+from __future__ import annotations
+
+import html
+import io
+import math
+import time
+
+import ipywidgets as w
+from matplotlib.figure import Figure
+
+from ..arch.design import PAPER_DESIGN
+from .explorer import EXPLORER_N_THETA, EXPLORER_STEP, draw_map, draw_pose, explorer_loci
+from ..analysis.isotropy import ISOTROPIC_THETA
+from ..analysis.orientation import MATRICES
+from ..plotting import sign_label
+
+__all__ = ["mode_options", "PoseExplorer", "MapExplorer", "explorer"]
+
+_STYLE = {"description_width": "70px"}
+_LAYOUT = w.Layout(width="340px")
+
+
+def mode_options(design=PAPER_DESIGN):
+    """Dropdown options ``[("1 (+++)", 1), ...]`` of the design's working modes (3-PRR: eight)."""
+    return [(f"{k} ({sign_label(k)})", k) for k in design.architecture.modes]
+
+
+def _float(value, lo, hi, step, desc, fmt=".1f"):
+    return w.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc, readout_format=fmt,
+                         continuous_update=False, style=_STYLE, layout=_LAYOUT)
+
+
+#: Slider ranges of the design lengths, mm (other parameters: 20 .. 400 mm, widened to hold the value).
+_RANGES = {"R": (50.0, 400.0), "r": (20.0, 250.0)}
+
+
+def _design_sliders(design):
+    out = {}
+    for name in design.parameter_names():
+        v = float(getattr(design, name))
+        lo, hi = _RANGES.get(name, (20.0, 400.0))
+        out[name] = _float(v, min(lo, v), max(hi, v), 5.0, f"{name} (mm)")
+    return out
+
+
+def _position_sliders(design, x, y):
+    wd = design.architecture.extent(design)
+    return {"x": _float(float(x), -wd, wd, 1.0, "x (mm)"), "y": _float(float(y), -wd, wd, 1.0, "y (mm)")}
+
+
+def _mode_dropdown(design, mode):
+    return w.Dropdown(options=mode_options(design), value=int(mode), description="mode", style=_STYLE,
+                      layout=_LAYOUT)
+
+
+class _View:
+    """Controls, an image of the figure and a text block; the controls' changes redraw both."""
+
+    figure = None
+    text = ""
+    png = b""
+    seconds = math.nan
+    figsize = (5.4, 5.2)
+    margins = dict(left=0.14, right=0.97, bottom=0.1, top=0.9)
+
+    def _build(self, controls: dict):
+        self._controls = controls
+        self.image = w.Image(format="png", layout=w.Layout(width=f"{int(self.figsize[0] * 96)}px"))
+        self.html = w.HTML()
+        self.widget = w.HBox([w.VBox(list(controls.values())), w.VBox([self.image, self.html])])
+        for c in controls.values():
+            c.observe(self._changed, names="value")
+        self.refresh()
+
+    def _changed(self, change):
+        self.refresh()
+
+    @property
+    def controls(self) -> dict:
+        """The control widgets by parameter name."""
+        return self._controls
+
+    def values(self) -> dict:
+        """The current control values by parameter name."""
+        return {k: c.value for k, c in self._controls.items()}
+
+    def set(self, **values):
+        """Set control values (as a user would move the sliders); each change updates the view."""
+        for k, v in values.items():
+            self._controls[k].value = v
+        return self
+
+    def refresh(self):
+        """Redraw from the current control values."""
+        t0 = time.perf_counter()
+        fig = Figure(figsize=self.figsize, dpi=100)  # no layout engine: it costs ~50 ms a frame
+        fig.subplots_adjust(**self.margins)
+        ax = fig.add_subplot()
+        try:
+            self.text = self.draw(ax, **self.values())
+        except ValueError as e:  # sliders can make an invalid design (e.g. rho_min >= rho_max): say so
+            ax.text(0.5, 0.5, str(e), transform=ax.transAxes, ha="center", va="center", wrap=True, color="C3")
+            ax.set_axis_off()
+            self.text = f"invalid design: {e}"
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=fig.dpi)
+        self.figure, self.png = fig, buf.getvalue()
+        self.image.value = self.png
+        self.html.value = f"<pre style='font-size: 12px; line-height: 1.25'>{html.escape(self.text)}</pre>"
+        self.seconds = time.perf_counter() - t0
+
+
+class _DesignView(_View):
+    """A view whose controls include the design's lengths (L follows sqrt(2) r unless set)."""
+
+    def _init_design(self, design):
+        self.design = design
+        self._fixed_L = None if math.isclose(design.L, math.sqrt(2.0) * design.r) else design.L
+
+    def _design_of(self, values: dict):
+        """The design of the current control values (the other values are returned with it)."""
+        names = self.design.parameter_names()
+        kw = {n: values.pop(n) for n in names}
+        return type(self.design)(**kw, L=self._fixed_L), values
+
+
+class PoseExplorer(_DesignView):
+    """View 1: the manipulator at a pose, with its conditioning numbers.
+
+    Parameters
+    ----------
+    design : Design, RPRDesign or RRRDesign
+        Initial lengths (L follows sqrt(2) r unless ``design.L`` differs).
+    x, y : float      initial position of P, mm.   theta : float   rad (default pi/3).
+    mode : int        initial working mode (of the design's architecture).
+
+    Attributes
+    ----------
+    widget : ipywidgets.HBox          display it in a notebook.
+    figure : matplotlib Figure        the last drawing.   text : str   the last report shown.
+    report : prr3.explore.explorer.PoseReport
+    """
+
+    def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0,
+                 theta: float = ISOTROPIC_THETA, mode: int = 1):
+        self._init_design(design)
+        c = _position_sliders(design, x, y)
+        c["theta"] = _float(float(theta), -math.pi, math.pi, 0.01, "\u03b8 (rad)", ".2f")
+        c["mode"] = _mode_dropdown(design, mode)
+        c.update(_design_sliders(design))
+        self._build(c)
+
+    def draw(self, ax, **values) -> str:
+        """Draw the pose for these values (x, y, theta, mode and the design's lengths) into ``ax``;
+        return the text shown below it."""
+        design, v = self._design_of(dict(values))
+        self.report = draw_pose(ax, design, v["x"], v["y"], v["theta"], v["mode"])
+        return self.report.text()
+
+
+class MapExplorer(_DesignView):
+    """View 2: the isoconditioning map of one matrix and mode, the current position marked.
+
+    Parameters
+    ----------
+    design : any prr3 design;  x, y : float (mm);  mode : int;  matrix : {"A_bar", "B", "K_bar"}
+    step : float     grid step, mm (default 10).   n_theta : int   coarse theta samples (default 36).
+
+    Attributes
+    ----------
+    widget, figure, text as :class:`PoseExplorer`; ``report`` a :class:`prr3.explore.explorer.PositionReport`;
+    ``seconds`` the duration of the last update (loci, drawing and rendering included).
+    """
+
+    figsize = (5.8, 5.0)
+    margins = dict(left=0.13, right=0.99, bottom=0.1, top=0.88)
+
+    def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0, mode: int = 1,
+                 matrix: str = "A_bar", step: float = EXPLORER_STEP, n_theta: int = EXPLORER_N_THETA):
+        if matrix not in MATRICES:
+            raise ValueError(f"matrix must be one of {', '.join(MATRICES)}, got {matrix!r}")
+        self._init_design(design)
+        self.step, self.n_theta = float(step), int(n_theta)
+        c = {"matrix": w.Dropdown(options=[("\u0100 (A_bar)", "A_bar"), ("B", "B"), ("K\u0304 (K_bar)", "K_bar")],
+                                  value=matrix, description="matrix", style=_STYLE, layout=_LAYOUT),
+             "mode": _mode_dropdown(design, mode)}
+        c.update(_position_sliders(design, x, y))
+        c.update(_design_sliders(design))
+        self._build(c)
+
+    def time_updates(self, n: int = 5, dR: float = 5.0) -> list:
+        """Seconds of ``n`` updates after design changes (R += dR each time; the loci are recomputed).
+
+        Each is one full update as a user gets it: the loci of the mode on the
+        whole grid, the map drawn and rendered to PNG.  R is put back afterwards
+        (from the cache).  Make one update first if numba has not compiled yet
+        (constructing the view does).
+        """
+        R0 = self._controls["R"].value
+        out = []
+        try:
+            for k in range(1, int(n) + 1):
+                self._controls["R"].value = R0 + k * dR
+                out.append(self.seconds)
+        finally:
+            self._controls["R"].value = R0
+        return out
+
+    def draw(self, ax, **values) -> str:
+        """Draw the map for these values (matrix, mode, x, y and the design's lengths) into ``ax``
+        (loci cached by design); return the text."""
+        design, v = self._design_of(dict(values))
+        loci = explorer_loci(design, v["mode"], step=self.step, n_theta=self.n_theta)
+        self.report = draw_map(ax, loci, v["matrix"], v["mode"], v["x"], v["y"])
+        return self.report.text()
+
+
+def explorer(design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0, theta: float = ISOTROPIC_THETA,
+             mode: int = 1, matrix: str = "A_bar"):
+    """Both views, one above the other, x, y, mode and the design's lengths linked between them.
+
+    Returns
+    -------
+    (ipywidgets.VBox, PoseExplorer, MapExplorer)
+    """
+    pose = PoseExplorer(design, x, y, theta, mode)
+    mp = MapExplorer(design, x, y, mode, matrix)
+    for k in ("x", "y", "mode") + design.parameter_names():
+        w.link((pose.controls[k], "value"), (mp.controls[k], "value"))
+    return w.VBox([pose.widget, mp.widget]), pose, mp

@@ -1,0 +1,239 @@
+"""Isoconditioning loci maps and the workspace boundary drawn over them.
+
+:func:`plot_loci` draws one map (filled 1/kappa, labelled level lines, the base,
+the exact workspace boundary of :mod:`prr3.analysis.boundary` with the map clipped to it,
+the axes zoomed onto the workspace); :func:`loci_figure` puts one panel per
+working mode; :func:`plot_region` shades a set of grid positions the same way.
+The private helpers (zoom box, cached boundary curves, label filter, one-ring
+extension of a map past the reachable nodes) are shared with
+:mod:`prr3.plotting.fidelityplot`.
+
+Imports :mod:`prr3.plotting.labels` and :mod:`prr3.plotting.poseplot` among the plotting modules.
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from ..arch.design import Design
+from .labels import upright_clabels
+from .poseplot import draw_base, sign_label
+
+__all__ = ["LEVELS", "true_boundary", "plot_loci", "plot_region", "loci_figure"]
+
+#: Default contour levels of 1/kappa for the isoconditioning maps.
+LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
+
+
+def _zoom_box(grid, reachable, pad: float = 0.06):
+    """(xmin, xmax, ymin, ymax): the reachable grid positions' bounding box, padded by ``pad`` of its size."""
+    X, Y = grid.mesh()
+    xs, ys = X[reachable], Y[reachable]
+    w = max(np.ptp(xs), np.ptp(ys), grid.step)
+    m = pad * w + grid.step
+    return (float(xs.min() - m), float(xs.max() + m), float(ys.min() - m), float(ys.max() + m))
+
+
+def _zoom_to_workspace(ax, loci, pad: float = 0.06):
+    """Axis limits: the reachable grid positions' bounding box, padded by ``pad`` of its size."""
+    if not loci.reachable.any():
+        return
+    x0, x1, y0, y1 = _zoom_box(loci.grid, loci.reachable, pad)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+
+
+@functools.lru_cache(maxsize=8)
+def _boundary(design: Design, extent: tuple):
+    from ..analysis.boundary import boundary_curves
+    return boundary_curves(design, extent=extent, step=2.0)
+
+
+def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip=()):
+    """Draw the exact workspace boundary (:func:`prr3.analysis.boundary.boundary_curves`) over the zoomed
+    view of ``grid`` and clip the artists ``clip`` (e.g. a filled contour) to the region inside it.
+
+    Returns the boundary's Line2D list.
+    """
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MPath
+    if not _has_exact_boundary(design):  # the edge of the reachable grid nodes, as a contour
+        X, Y = grid.mesh()
+        return ax.contour(X, Y, np.asarray(reachable, dtype=float), levels=[0.5], colors=color, linewidths=lw)
+    box = _zoom_box(grid, reachable)
+    # a little beyond the view so that the contour closes
+    curves = _boundary(design, tuple(round(v, 6) for v in (box[0] - 20, box[1] + 20, box[2] - 20, box[3] + 20)))
+    lines = []
+    polys = []
+    for c in curves:
+        lines += ax.plot(c[:, 0], c[:, 1], color=color, lw=lw, zorder=4)
+        if len(c) > 3 and np.allclose(c[0], c[-1]):
+            polys.append(c)
+    if polys and clip:
+        verts = np.concatenate(polys)
+        codes = np.concatenate([[MPath.MOVETO] + [MPath.LINETO] * (len(p) - 2) + [MPath.CLOSEPOLY] for p in polys])
+        patch = PathPatch(MPath(verts, codes), transform=ax.transData, fc="none", ec="none")
+        ax.add_patch(patch)
+        for art in clip:
+            art.set_clip_path(patch)
+    return lines
+
+
+def _has_exact_boundary(design) -> bool:
+    from ..analysis.boundary import EXACT_MARGINS
+    return design.ARCH in EXACT_MARGINS
+
+
+def _inside_workspace(design, clearance: float = 6.0):
+    """keep(x, y): the point lies at least about ``clearance`` mm inside the workspace boundary
+    (None, keep every label, where the architecture's boundary is not known in closed form)."""
+    from ..analysis.boundary import EXACT_MARGINS
+    margin = EXACT_MARGINS.get(design.ARCH)
+    if margin is None:
+        return None
+    return lambda x, y: bool(margin(design, x, y) >= clearance)
+
+
+def _extend_one_ring(Z, reach):
+    """Z with the unreachable nodes next to the workspace given their reachable neighbours' mean,
+    so that a filled map clipped to the true boundary has no gap at the edge."""
+    from ..analysis.quadrature import _fill_from_neighbours
+    return _fill_from_neighbours(np.nan_to_num(Z), reach)
+
+
+def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
+              base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f",
+              mark_best: bool = False, tidy_labels: bool = True):
+    """Isoconditioning map of ``matrix`` in ``mode``: filled 1/kappa, labelled level lines,
+    the workspace boundary and the base triangle; the axes are
+    zoomed onto the workspace.
+
+    Parameters
+    ----------
+    loci : prr3.Loci
+    matrix : {"A_bar", "B", "K_bar"}
+    mode : int      working mode, one of ``loci.modes``.
+    levels : sequence of float   labelled level lines of 1/kappa.
+    mark_best : bool
+        Mark the grid position with the largest value (the first one in row-major
+        order if several tie) with a white star.
+    tidy_labels : bool
+        Drop level labels that would overlap or fall outside the workspace
+        (:func:`upright_clabels`); False for live views (one labelling pass).
+
+    The filled map is clipped to the exact workspace boundary (:mod:`prr3.analysis.boundary`),
+    which is drawn instead of the edge of the reachable grid nodes.
+
+    Returns
+    -------
+    (QuadContourSet, QuadContourSet)   the filled map and the level lines.
+    """
+    X, Y = loci.grid.mesh()
+    Z = loci.value(matrix, mode)
+    exact = boundary and _has_exact_boundary(loci.design)
+    Zm = np.ma.masked_invalid(_extend_one_ring(Z, loci.reachable) if exact else Z)
+    cf = ax.contourf(X, Y, Zm, levels=np.linspace(0, 1, 21), cmap=cmap, vmin=0, vmax=1)
+    cs = ax.contour(X, Y, Zm, levels=list(levels), colors="k", linewidths=0.6)
+    if base:
+        draw_base(ax, loci.design, labels=False, color="w")
+    if boundary:
+        true_boundary(ax, loci.design, loci.grid, loci.reachable, clip=(cf, cs))
+    _zoom_to_workspace(ax, loci)
+    ax.set_aspect("equal")
+    upright_clabels(ax, cs, fmt, keep=_inside_workspace(loci.design) if boundary else None, tidy=tidy_labels)
+    if mark_best and np.isfinite(Z).any():
+        k = int(np.nanargmax(Z))
+        ax.plot([X.flat[k]], [Y.flat[k]], "*", color="w", mec="k", mew=0.6, ms=10, zorder=5)
+    _zoom_to_workspace(ax, loci)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    if title is not None:
+        ax.set_title(title)
+    if colorbar:
+        ax.figure.colorbar(cf, ax=ax, shrink=0.85, label="best $1/\\kappa$ over $\\theta$",
+                           ticks=np.linspace(0, 1, 6))
+    return cf, cs
+
+
+def plot_region(ax, loci, mask, color="C3", label: str | None = None, boundary: bool = True,
+                base: bool = True):
+    """Shade the grid positions where ``mask`` is True (e.g. where an optimum is at an arc end).
+
+    Parameters
+    ----------
+    loci : prr3.Loci        gives the grid, the workspace and the design.
+    mask : ndarray of bool, shape ``loci.grid.shape``
+    color : matplotlib colour of the shaded cells.
+    label : str, optional   legend entry for the shaded region.
+
+    Returns
+    -------
+    matplotlib.collections.QuadMesh
+    """
+    mask = np.asarray(mask, dtype=bool)
+    if mask.shape != loci.grid.shape:
+        raise ValueError(f"mask must have the grid's shape {loci.grid.shape}, got {mask.shape}")
+    import matplotlib.colors as mcolors
+    X, Y = loci.grid.mesh()
+    inside = np.where(loci.reachable, 0.0, np.nan)
+    inside[mask & loci.reachable] = 1.0
+    if boundary and _has_exact_boundary(loci.design):
+        # cells beyond the reachable nodes take their neighbours' shade, then are clipped to the boundary
+        ext = _extend_one_ring(inside, loci.reachable)
+        inside = np.where(np.isfinite(ext), np.round(ext), np.nan)
+    cmap = mcolors.ListedColormap(["0.92", color])
+    qm = ax.pcolormesh(X, Y, np.ma.masked_invalid(inside), cmap=cmap, vmin=0, vmax=1, shading="nearest")
+    if boundary:
+        true_boundary(ax, loci.design, loci.grid, loci.reachable, clip=(qm,))
+    if base:
+        draw_base(ax, loci.design, labels=False, color="0.35")
+    if label is not None:
+        import matplotlib.patches as mpatches
+        ax.legend(handles=[mpatches.Patch(color=color, label=label)], loc="upper right", fontsize=8)
+    _zoom_to_workspace(ax, loci)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return qm
+
+
+def loci_figure(loci, matrix: str, modes=(1, 2), levels=LEVELS, title: str | None = None,
+                mark_best: bool = True, panel_size: float = 4.2):
+    """One panel per working mode of the isoconditioning map of ``matrix``, sharing a colour bar.
+
+    Parameters
+    ----------
+    loci : prr3.Loci            must contain every mode of ``modes``.
+    matrix : {"A_bar", "B", "K_bar"}
+    modes : sequence of int     one panel each, left to right.
+    levels : sequence of float  labelled level lines of 1/kappa.
+    title : str, optional       figure title (suptitle).
+    mark_best : bool            star the best grid position of each panel.
+    panel_size : float          panel width in inches.
+
+    Returns
+    -------
+    (Figure, ndarray of Axes)
+    """
+    import matplotlib.pyplot as plt
+    modes = tuple(int(m) for m in modes)
+    missing = [m for m in modes if m not in loci.modes]
+    if missing:
+        raise ValueError(f"modes {missing} are not in the loci (computed for {loci.modes})")
+    fig, axes = plt.subplots(1, len(modes), figsize=(panel_size * len(modes) + 1.0, panel_size + 0.4),
+                             sharex=True, sharey=True, squeeze=False, layout="constrained")
+    axes = axes[0]
+    cf = None
+    names = {"A_bar": "$\\bar{\\mathbf{A}}$", "B": "$\\mathbf{B}$", "K_bar": "$\\bar{\\mathbf{K}}$"}
+    for ax, mode in zip(axes, modes):
+        cf, _ = plot_loci(ax, loci, matrix, mode, levels=levels, colorbar=False, mark_best=mark_best,
+                          title=f"working mode {mode} ({sign_label(mode)})")
+    for ax in axes[1:]:
+        ax.set_ylabel("")
+    fig.colorbar(cf, ax=list(axes), shrink=0.9, label=f"best $1/\\kappa$({names.get(matrix, matrix)}) over $\\theta$",
+                 ticks=np.linspace(0, 1, 6))
+    if title is not None:
+        fig.suptitle(title)
+    return fig, axes
