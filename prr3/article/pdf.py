@@ -1,18 +1,17 @@
-"""The article as a PDF: ``python -m prr3 pdf`` prints the page of :mod:`prr3.article.site` with
-headless Chromium (A4, the page's print CSS; no LaTeX, no network)."""
+"""The article as a PDF: the page of :mod:`prr3.article.site` printed by headless Chromium
+(A4, the page's print CSS; no LaTeX, no network).  ``python -m prr3 pdf`` (:mod:`prr3.cli.article`)
+builds the page and prints it."""
 from __future__ import annotations
 
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 from ..files import atomic_path
 from ..checkout import ROOT
-from .site import build_site
 
-__all__ = ["DEFAULT_PDF", "find_chromium", "build_pdf", "pdf_main"]
+__all__ = ["DEFAULT_PDF", "find_chromium", "build_pdf"]
 
 DEFAULT_PDF = ROOT / "build" / "prr3-article.pdf"
 
@@ -54,15 +53,3 @@ def build_pdf(index, pdf, chromium=None, timeout: float = 180.0) -> Path:
             last = (r.stderr.strip().splitlines() or ["no output"])[-1]
             raise RuntimeError(f"chromium --print-to-pdf failed (exit {r.returncode}): {last}")
     return pdf
-
-
-def pdf_main(out=None, site=None) -> int:
-    """``python -m prr3 pdf``: build the article (into ``site``, default build/html) and print it to ``out``."""
-    if site is not None and Path(site).exists() and not Path(site).is_dir():
-        raise ValueError(f"--site must be a folder, {str(site)!r} is a file")
-    art = build_site(site)
-    for w in art.warnings:
-        print(f"warning: {w}", file=sys.stderr)
-    pdf = build_pdf(art.index, DEFAULT_PDF if out is None else out)
-    print(f"wrote {pdf}", file=sys.stderr)
-    return 0

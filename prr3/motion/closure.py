@@ -1,7 +1,7 @@
 """The closure function of a planar 3-RPR's direct kinematics, and its roots by two routes.
 
 Used by :mod:`prr3.motion.assembly`, which turns the candidate orientations into poses,
-polishes them and keeps the ones that close every leg.
+polishes them (:mod:`prr3.motion.polish`) and keeps the ones that close every leg.
 
 The elimination (Gosselin, Sefrioui & Richard 1992 form).  With leg 1 as the
 reference, ``u = C_1 - B_1`` (|u| = d_1), ``q_i = p_i - p_1``,

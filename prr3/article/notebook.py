@@ -1,0 +1,147 @@
+"""The executed notebooks as chapters: their titles, and their code cells and outputs as HTML.
+
+:func:`chapters` lists the notebooks ``NN_*.ipynb`` in order, each a :class:`Chapter`
+titled by its first ``#`` heading; :func:`_render_chapter` renders one notebook's cells
+(its Markdown through :mod:`prr3.article.markdown`; its code folded away under "Code",
+highlighted; its printed outputs, numbered figures and placed tables).
+"""
+from __future__ import annotations
+
+import html
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..checkout import NOTEBOOK_DIR
+from ..nbclean import WIDGET_VIEW
+from .markdown import _Renderer
+from .xref import Refs, plain_text
+
+__all__ = ["Chapter", "chapters"]
+
+
+@dataclass(frozen=True)
+class Chapter:
+    """One notebook as a chapter.
+
+    Attributes
+    ----------
+    number : int        the notebook's ``NN`` prefix.
+    path : Path         the notebook.
+    anchor : str        id of the chapter's section (``chapter-N``).
+    title_html : str    its first ``#`` heading, rendered (MathML for its TeX).
+    title_text : str    the same as plain text (TeX dropped to its letters).
+    """
+
+    number: int
+    path: Path
+    anchor: str
+    title_html: str
+    title_text: str
+
+
+def _read(path):
+    import nbformat
+    return nbformat.read(path, as_version=4)
+
+
+def _notebook_paths(notebook_dir) -> list:
+    return sorted(Path(notebook_dir).glob("[0-9][0-9]_*.ipynb"))
+
+
+def _title_tokens(md, nb):
+    """The inline tokens of the notebook's first ``#`` heading, or None."""
+    for cell in nb.cells:
+        if cell.cell_type != "markdown":
+            continue
+        toks = md.parse(cell.source)
+        for i, t in enumerate(toks):
+            if t.type == "heading_open" and t.tag == "h1":
+                return toks[i + 1]
+    return None
+
+
+def chapters(notebook_dir=NOTEBOOK_DIR) -> list:
+    """The chapters (:class:`Chapter`) of the notebooks ``NN_*.ipynb`` in ``notebook_dir``, in order."""
+    refs = Refs()
+    rend = _Renderer(refs)
+    out = []
+    for p in _notebook_paths(notebook_dir):
+        nb = _read(p)
+        number = int(p.name[:2])
+        tok = _title_tokens(rend.md, nb)
+        if tok is None:
+            title_html = title_text = html.escape(p.stem)
+        else:
+            for c in tok.children or ():
+                c.meta["plain"] = True
+            title_html = rend.md.renderer.renderInline(tok.children, rend.md.options, {})
+            title_text = plain_text(tok.children)
+        out.append(Chapter(number, p, f"chapter-{number}", title_html, title_text))
+    return out
+
+
+def _is_widget(output) -> bool:
+    data = output.get("data", {})
+    return WIDGET_VIEW in data or str(data.get("text/plain", "")).startswith("(interactive")
+
+
+def _highlight(code: str) -> str:
+    from pygments import highlight
+    from pygments.formatters import HtmlFormatter
+    from pygments.lexers import PythonLexer
+    return highlight(code, PythonLexer(), HtmlFormatter(nowrap=True))
+
+
+def _render_chapter(plan, rend, render_table) -> str:
+    ch = plan.chapter
+    parts = [f'<section class="chapter" id="{ch.anchor}" data-notebook="{html.escape(ch.path.name)}">']
+    title_done = False
+    for ci, cell in enumerate(plan.nb.cells):
+        if cell.cell_type == "markdown":
+            toks = plan.md_tokens[ci]
+            for t in toks if not title_done else ():
+                if t.type == "heading_open" and t.tag == "h1":
+                    t.attrSet("id", ch.anchor + "-title")
+                    t.attrSet("class", "chapter-title")
+                    title_done = True
+                    break
+            parts.append(rend.render(toks))
+        elif cell.cell_type == "code":
+            parts.append(_code_cell(cell, ci, plan))
+            parts += [render_table(stem) for stem in plan.tables.get(ci, [])]
+    parts.append("</section>")
+    return "\n".join(parts)
+
+
+def _code_cell(cell, ci, plan) -> str:
+    tags = cell.get("metadata", {}).get("tags", [])
+    summary = "Parameters" if "parameters" in tags else "Code"
+    parts = []
+    if cell.source.strip():
+        parts.append(f'<details class="code"><summary>{summary}</summary><pre>{_highlight(cell.source)}</pre>'
+                     "</details>")
+    for oi, o in enumerate(cell.get("outputs", [])):
+        kind = o.get("output_type")
+        if (ci, oi) in plan.images:
+            f = plan.images[ci, oi]
+            alt = re.sub(r"<[^>]+>", "", f.caption_html)
+            parts.append(f'<figure id="{f.anchor}" class="figure"><img src="{html.escape(f.src)}" '
+                         f'alt="{html.escape(alt)}"><figcaption><b>Figure {f.label}.</b> {f.caption_html}'
+                         "</figcaption></figure>")
+        elif kind == "stream":
+            if o.get("name") == "stdout" and o.get("text", "").strip():
+                parts.append(f'<pre class="output">{html.escape(o["text"].rstrip())}</pre>')
+        elif kind in ("execute_result", "display_data"):
+            data = o.get("data", {})
+            if _is_widget(o):
+                parts.append('<p class="live">This view is interactive: <code>make app</code> serves it in the '
+                             "browser (or run the notebook in JupyterLab, <code>make lab</code>).</p>")
+            elif "text/html" in data and "<script" not in data["text/html"].lower():
+                parts.append(f'<div class="output">{data["text/html"]}</div>')
+            elif "text/plain" in data:
+                parts.append(f'<pre class="output">{html.escape(data["text/plain"].rstrip())}</pre>')
+        elif kind == "error":
+            parts.append(f'<pre class="output error">{html.escape(o.get("ename", ""))}: '
+                         f'{html.escape(o.get("evalue", ""))}</pre>')
+    return '<div class="cell">' + "\n".join(parts) + "</div>" if parts else ""

@@ -1,0 +1,192 @@
+"""The article's page: its front matter, bibliography, build note, style and HTML template.
+
+:func:`_front_matter` writes the title, the authors, what this reproduction adds, the
+table of contents and the replication summary; :func:`_bibliography` the cited works
+(:mod:`prr3.article.bibliography`); :func:`_build_note` the versions the page was built
+with; :func:`_page` puts them and the chapters into one HTML document with its inline CSS.
+"""
+from __future__ import annotations
+
+import datetime
+import html
+import os
+import re
+import subprocess
+import sys
+
+from ..checkout import ROOT
+from .readme import readme_section
+
+__all__ = ["TITLE", "AUTHORS"]
+
+TITLE = "The Isoconditioning Loci of Planar Three-DOF Parallel Manipulators"
+AUTHORS = (
+    ("Damien Chablat", "IRCCyN, Nantes"),
+    ("Stéphane Caro", "IRCCyN, Nantes"),
+    ("Philippe Wenger", "IRCCyN, Nantes"),
+    ("Jorge Angeles", "Centre for Intelligent Machines, McGill University, Montreal"),
+)
+
+#: Packages whose versions the build note lists (those that make the numbers and the page).
+NOTE_PACKAGES = ("numpy", "scipy", "matplotlib", "contourpy", "numba", "llvmlite", "nbformat",
+                 "markdown-it-py", "mdit-py-plugins", "latex2mathml", "Pygments")
+
+ADDS = (
+    "Every figure and table regenerated from code (the Python package <code>prr3</code>) by notebooks "
+    "that are executed and checked by the tests (<code>make reproduce</code>, <code>make test</code>).",
+    "The conventions the paper leaves unstated pinned down: base frame, slider directions, the origin of "
+    "θ, the numbering of the eight working modes.",
+    "Slips in the paper found and corrected, with both numbers side by side.",
+    "The best conditioning over the orientation computed exactly (reachable arcs of θ in closed form, "
+    "arc ends included), next to a sampling protocol that reproduces the paper's Table 1.",
+    "A live explorer: <code>make app</code> serves sliders for the design, the working mode and the pose "
+    "in the browser.",
+)
+
+
+def _front_matter(rend, refs, chaps, rows, readme, extra_tables) -> str:
+    authors = ", ".join(html.escape(n) for n, _ in AUTHORS)
+    affil = "; ".join(dict.fromkeys(a for _, a in AUTHORS))
+    intro = (
+        "This is a reproduction of the paper of the same title [@chablat2002] as code: the Python package "
+        "`prr3` does the mathematics, and the chapters below, executed Jupyter notebooks, tell the story "
+        "and regenerate every figure and table. The paper measures how well a planar 3-PRR parallel "
+        "manipulator transmits motion by the condition number of its Jacobian matrices, the design "
+        "criterion of [@salisbury1982], normalised by the characteristic length [@angeles1992]; it maps "
+        "the isoconditioning loci over the workspace and averages them into a global index "
+        "[@gosselin1991] that compares working modes [@chablat1998], away from the singularities "
+        "[@gosselin1990] where the condition number diverges [@golub1989].")
+    head = [f'<header><h1 id="title">{html.escape(TITLE)}</h1>',
+            f'<p class="authors">{authors}<br><small>{html.escape(affil)}</small></p>',
+            '<p class="subtitle">A reproducible article, built from the executed notebooks of '
+            "<code>prr3</code></p></header>",
+            '<section id="introduction">', rend.render(rend.parse(intro)),
+            "<h2>What this reproduction adds</h2><ul>" + "".join(f"<li>{a}</li>" for a in ADDS) + "</ul>",
+            "</section>"]
+    toc = ['<nav id="contents"><h2>Contents</h2><ul>',
+           '<li class="front"><a href="#replication-summary">Replication summary</a></li>']
+    toc += [f'<li><a href="#{ch.anchor}">{ch.title_html}</a></li>' for ch in chaps]
+    toc.append('<li class="front"><a href="#references">References</a></li>'
+               '<li class="front"><a href="#build-note">Build note</a></li></ul></nav>')
+    summary = ['<section id="replication-summary"><h2>Replication summary</h2>']
+    text = readme_section(readme, r"replication summary")
+    if text:
+        summary.append(rend.render(rend.parse(text), heading_shift=2))
+    else:
+        summary += ["<p>Every figure and table of this reproduction: the paper's own first, as the "
+                    "README's figure table lists them, with where each is in this article and which "
+                    "chapter makes it.</p>",
+                    '<table class="data summary"><thead><tr><th>in the paper</th><th>what</th>'
+                    "<th>in this article</th><th>made by</th></tr></thead><tbody>"]
+        for desc, files, nb in rows:
+            anchor, where = refs.stems.get(files[0].rpartition(".")[0], (None, ""))
+            m = re.match(r"^((?:Figure|Table)\s+\w+)\s*:\s*(.*)$", desc)
+            paper, what = (m.group(1), m.group(2)) if m else ("— (added)", desc)
+            cell = f'<a class="xref" href="#{anchor}">{html.escape(where)}</a>' if anchor else "not in the article"
+            made = f'<a class="xref" href="#{refs.chapters[nb]}">chapter {nb}</a>' if nb in refs.chapters else "—"
+            summary.append(f"<tr><td>{html.escape(paper)}</td><td>{rend.inline(what)}</td><td>{cell}</td>"
+                           f"<td>{made}</td></tr>")
+        summary.append("</tbody></table>")
+    summary += list(extra_tables) + ["</section>"]
+    return "\n".join(head + toc + summary)
+
+
+def _bibliography(refs) -> str:
+    from .bibliography import reference
+    items = [f'<li id="ref-{k}">{reference(k).html()}</li>' for k in refs.cited]
+    return '<section id="references"><h2>References</h2><ol class="references">' + "".join(items) + "</ol></section>"
+
+
+def _build_info() -> list:
+    """``[(name, value), ...]`` for the build note."""
+    from importlib import metadata
+
+    from .._version import __version__
+    rows = [("prr3", __version__)]
+    try:
+        commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit, dirty = "", ""
+    rows.append(("git commit", (commit + (" (with uncommitted changes)" if dirty else "")) if commit else "unknown"))
+    rows.append(("Python", sys.version.split()[0]))
+    for name in NOTE_PACKAGES:
+        try:
+            rows.append((name, metadata.version(name)))
+        except metadata.PackageNotFoundError:
+            pass
+    # SOURCE_DATE_EPOCH (reproducible-builds convention) pins the date for byte-identical rebuilds
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    when = (datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc) if epoch and epoch.isdigit()
+            else datetime.datetime.now(datetime.timezone.utc))
+    rows.append(("built", when.strftime("%Y-%m-%d %H:%M UTC")))
+    return rows
+
+
+def _build_note() -> str:
+    rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in _build_info())
+    return ('<section id="build-note"><h2>Build note</h2><p>This page was built by <code>python -m prr3 html</code> '
+            "from the committed, executed notebooks (not re-executed), with:</p>"
+            f'<table class="data note"><tbody>{rows}</tbody></table></section>')
+
+
+def _pygments_css() -> str:
+    from pygments.formatters import HtmlFormatter
+    return HtmlFormatter(style="default").get_style_defs(".code pre")
+
+
+_CSS = """
+:root { --ink: #1d1d1f; --muted: #5a5a5f; --rule: #d8d8dc; --accent: #1f5fa8; }
+html { font-size: 17px; }
+body { font-family: "Latin Modern Roman", "STIX Two Text", "Times New Roman", Georgia, serif; color: var(--ink);
+       background: #fff; max-width: 46rem; margin: 2.5rem auto 4rem; padding: 0 1.2rem; line-height: 1.55; }
+header { text-align: center; margin-bottom: 2rem; }
+h1#title { font-size: 1.9rem; line-height: 1.25; margin: 0 0 .6rem; }
+.authors { margin: .2rem 0; } .subtitle { color: var(--muted); font-style: italic; }
+h2 { font-size: 1.45rem; margin-top: 2.6rem; border-bottom: 1px solid var(--rule); padding-bottom: .2rem; }
+h3 { font-size: 1.15rem; margin-top: 1.8rem; } h4 { font-size: 1rem; }
+a { color: var(--accent); text-decoration: none; } a:hover { text-decoration: underline; }
+code, pre { font-family: "DejaVu Sans Mono", "Liberation Mono", monospace; font-size: .82rem; }
+pre { overflow-x: auto; }
+pre.output { background: #f7f7f8; border-left: 3px solid var(--rule); padding: .5rem .8rem; margin: .6rem 0; }
+pre.output.error { border-left-color: #c33; }
+details.code { margin: .5rem 0; } details.code summary { cursor: pointer; color: var(--muted); font-size: .85rem;
+  font-family: system-ui, sans-serif; }
+details.code pre { background: #fbfbfc; border: 1px solid #eee; padding: .5rem .8rem; }
+figure.figure { margin: 1.6rem 0; text-align: center; break-inside: avoid; }
+figure.figure img { max-width: 100%; height: auto; }
+figcaption { font-size: .9rem; color: var(--muted); text-align: left; margin-top: .4rem; }
+.equation { display: flex; align-items: center; margin: 1rem 0; }
+.equation math { flex: 1; } .eqno { min-width: 3.5rem; text-align: right; }
+math { font-family: "Latin Modern Math", "STIX Two Math", "STIXGeneral", math; }
+table { border-collapse: collapse; margin: 1rem auto; font-size: .92rem; }
+th, td { border-bottom: 1px solid var(--rule); padding: .25rem .7rem; text-align: left; vertical-align: top; }
+thead th { border-bottom: 2px solid var(--ink); }
+table.data caption { caption-side: top; font-size: .9rem; color: var(--muted); text-align: left; padding-bottom: .4rem; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+table.note th { font-weight: normal; color: var(--muted); }
+nav#contents ul { list-style: none; padding-left: 0; } nav#contents li { margin: .15rem 0; }
+nav#contents li:not(.front) { padding-left: 1.2rem; }
+.live { border: 1px dashed var(--accent); padding: .4rem .8rem; font-size: .9rem; }
+.tex-error { color: #b00; background: #fee; }
+ol.references li { margin-bottom: .4rem; }
+@page { size: A4; margin: 18mm 16mm; }
+@media print {
+  html { font-size: 11pt; } body { max-width: none; margin: 0; padding: 0; }
+  details.code { display: none; } section.chapter, #references { break-before: page; }
+  a { color: inherit; } h2, h3 { break-after: avoid; } pre, table { break-inside: avoid; }
+  pre { white-space: pre-wrap; overflow: visible; }
+  figure.figure img { max-height: 115mm; width: auto; }
+}
+"""
+
+
+def _page(front, chapters_html, biblio, note) -> str:
+    return "\n".join([
+        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{html.escape(TITLE)} — a reproduction</title>",
+        f"<style>{_CSS}{_pygments_css()}</style></head><body>",
+        front, "<main>", chapters_html, "</main>", biblio, note, "</body></html>\n"])

@@ -1,0 +1,20 @@
+"""The ``reproduce`` command: the notebooks run again with papermill (:mod:`prr3.reproduce`)."""
+from __future__ import annotations
+
+from .registry import command
+
+__all__ = []  # nothing but the command, reached through prr3.cli.COMMANDS
+
+
+def _reproduce_arguments(q):
+    q.add_argument("--out", default=None,
+                   help="write notebooks, figures and tables under this folder (required with -p)")
+    q.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                   help="override a notebook parameter (repeatable; needs --out)")
+    q.add_argument("--only", nargs="+", default=None, help="run only these notebooks (name prefixes)")
+
+
+@command("reproduce", "run the notebooks with papermill; regenerate figures and tables", _reproduce_arguments)
+def _cmd_reproduce(a):
+    from ..reproduce import reproduce
+    return reproduce(out=a.out, parameters=a.parameter, only=a.only)
