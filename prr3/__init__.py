@@ -77,9 +77,32 @@ __all__ += [
 ]
 
 # the module paths before the layout in layers (prr3.loci, prr3.design, ...) keep working
+import sys as _sys  # noqa: E402
+import types as _types  # noqa: E402
+
 from . import _moved  # noqa: E402
 
 _moved.install()
+
+#: public functions named like an old module path (``prr3.jacobians``, ``prr3.table1``)
+_SHADOWED = frozenset(_moved.MOVED) & frozenset(__all__)
+
+
+class _Package(_types.ModuleType):
+    """The type of the ``prr3`` module: importing an old module path must not replace a function.
+
+    The import system sets ``prr3.<name>`` to every submodule it loads, the aliases of
+    :mod:`prr3._moved` included: importing the old path of the module ``jacobians`` would
+    otherwise turn the public function ``prr3.jacobians`` into a module.
+    """
+
+    def __setattr__(self, name, value):
+        if name in _SHADOWED and isinstance(value, _types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+_sys.modules[__name__].__class__ = _Package
 
 
 def __getattr__(name):

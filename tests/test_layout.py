@@ -95,7 +95,8 @@ def test_every_public_name_is_kept_and_resolves():
 def _forget(monkeypatch, old):
     """As if ``prr3.<old>`` had never been reached in this process (it warns once)."""
     monkeypatch.delitem(sys.modules, "prr3." + old, raising=False)
-    monkeypatch.delitem(vars(prr3), old, raising=False)
+    if old not in prr3.__all__:
+        monkeypatch.delitem(vars(prr3), old, raising=False)
 
 
 @pytest.mark.parametrize("old", sorted(_moved.MOVED))
@@ -106,9 +107,22 @@ def test_an_old_module_path_reaches_the_moved_module_and_warns(old, monkeypatch)
     with pytest.warns(DeprecationWarning, match=message):
         mod = importlib.import_module("prr3." + old)
     assert mod is new
+    if old in prr3.__all__:
+        return  # prr3.<old> is a public function: see the next test
     _forget(monkeypatch, old)
     with pytest.warns(DeprecationWarning, match=message):
         assert getattr(prr3, old) is new
+
+
+@pytest.mark.parametrize("name", sorted(set(_moved.MOVED) & set(prr3.__all__)))
+def test_an_old_module_path_does_not_replace_the_public_function_of_its_name(name, monkeypatch):
+    function = getattr(prr3, name)
+    assert callable(function) and not isinstance(function, type(prr3))
+    monkeypatch.delitem(sys.modules, "prr3." + name, raising=False)
+    with pytest.warns(DeprecationWarning):
+        module = importlib.import_module("prr3." + name)
+    assert module is importlib.import_module("prr3." + _moved.MOVED[name])
+    assert getattr(prr3, name) is function
 
 
 def test_old_from_imports_work(monkeypatch):
