@@ -113,19 +113,18 @@ def test_map_explorer_recomputes_on_design_change_only():
     assert v.report.mean == pytest.approx(explorer_loci(prr3.Design(200, 100, 220), 1).mean("B", 1))
 
 
-def test_map_update_time_budget():
-    """One map update after a design change (loci, drawing, PNG) at the default resolution: < 0.3 s median.
+def test_time_updates_measures_full_updates_and_restores_the_design():
+    """``time_updates`` times n real updates (new designs, loci recomputed) and puts R back.
 
-    The budget is for an unloaded machine; on a busy one the median can exceed it, so a
-    miss by less than a factor 2 is reported as xfail, not as a failure.
+    How fast an update is belongs to ``benchmarks/explorer.py`` (a budget of 0.3 s on an
+    unloaded machine), not to this suite, which must pass on a busy machine.
     """
     v = MapExplorer()
-    secs = v.time_updates(5)
-    med = float(np.median(secs))
-    print(f"map update: median {med:.3f} s, fastest {min(secs):.3f} s")
-    assert med < 0.6, f"map update far over budget: {secs}"
-    if med > 0.3:
-        pytest.xfail(f"map update median {med:.3f} s > 0.3 s (busy machine?)")
+    R0 = v._controls["R"].value
+    secs = v.time_updates(3)
+    assert len(secs) == 3 and all(np.isfinite(t) and t > 0 for t in secs)
+    assert v._controls["R"].value == R0
+    assert f"R = {R0:g}, r" in v.figure.axes[0].get_title()  # the map is the design's again
 
 
 def test_linked_views():
