@@ -19,69 +19,75 @@ Conventions (the paper leaves them unstated; they are contracts):
 * A as eq. (4a), B = diag(m_i) (4b), A_bar = A with column 3 divided by L (7),
   K_bar = B^-1 A_bar, L = sqrt(2) r by default;
 * conditioning is reported as 1/kappa = sigma_min / sigma_max in [0, 1].
+
+Every public name (``prr3.__all__``) is imported from its layer when it is first used, so
+that ``import prr3`` itself loads nothing but this file (numba, scipy and the kernels come
+with the first name that needs them).
 """
-from .arch import RPRDesign, RRRDesign, architecture_of, names as architectures
-from .arch import get as architecture
-from .engine.conditioning import inverse_condition, inverse_condition_diag, inverse_condition_svd
-from .arch.design import PAPER_DESIGN, PHI, Design, PlanarDesign
-from .motion.forward import ForwardKinematics, forward_kinematics
-from .analysis.isotropy import (
-    ISOTROPIC_THETA, CharacteristicLengthFit, IsotropySearch, characteristic_length,
-    fit_characteristic_length, gamma_angles, isotropic_pose, isotropy_search,
-)
-from .motion.jacobians import InverseConditions, Jacobians, inverse_conditions, jacobians
-from .motion.kinematics import MODES, InverseKinematics, check_mode, inverse_kinematics, mode_signs
-from .analysis.index import DesignIndex, ModeIndex, design_index
-from .analysis.loci import Loci, PositionGrid, compute_loci, global_index, position_grid
-from .analysis.orientation import MATRICES, OrientationOptimum, best_over_theta, reachable_theta_arcs
-from .analysis.symmetry import SYMMETRIES, Symmetry, apply_symmetry, mode_of_signs, symmetry_between
-from .analysis.table1 import PAPER_TABLE1, Table1, table1
-from .analysis.singularities import (
-    Curves, constant_orientation_boundary, is_parallel_singular, is_serial_singular,
-    leg_axes_meeting_point, orientation_margin, parallel_singularity_curves, workspace_boundary,
-    workspace_margin,
-)
+import importlib as _importlib
+import sys as _sys
+import types as _types
 
-from ._version import __version__  # noqa: E402
+from . import _moved
+from ._version import __version__
 
-__all__ = [
-    "Design", "RPRDesign", "RRRDesign", "PlanarDesign", "PAPER_DESIGN", "PHI",
-    "architecture", "architectures", "architecture_of",
-    "MODES", "mode_signs", "check_mode", "InverseKinematics", "inverse_kinematics",
-    "ForwardKinematics", "forward_kinematics",
-    "Jacobians", "jacobians", "InverseConditions", "inverse_conditions",
-    "inverse_condition", "inverse_condition_diag", "inverse_condition_svd",
-    "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point", "orientation_margin",
-    "workspace_margin", "Curves", "workspace_boundary", "constant_orientation_boundary",
-    "parallel_singularity_curves",
-    "ISOTROPIC_THETA", "characteristic_length", "isotropic_pose", "gamma_angles",
-    "CharacteristicLengthFit", "fit_characteristic_length", "IsotropySearch", "isotropy_search",
-    "MATRICES", "OrientationOptimum", "best_over_theta", "reachable_theta_arcs",
-    "DesignIndex", "ModeIndex", "design_index",
-    "PositionGrid", "position_grid", "Loci", "compute_loci", "global_index",
-    "Symmetry", "SYMMETRIES", "apply_symmetry", "mode_of_signs", "symmetry_between",
-    "PAPER_TABLE1", "Table1", "table1",
-]
+#: where each public name lives: module (under ``prr3.``) -> its names; ``a=b`` is the
+#: module's ``b`` offered as ``a``
+_API = {
+    "arch.design": ("Design", "PlanarDesign", "PAPER_DESIGN", "PHI",),
+    "arch": (
+        "RPRDesign", "RRRDesign", "architecture=get", "architectures=names", "architecture_of",
+    ),
+    "motion.kinematics": (
+        "MODES", "mode_signs", "check_mode", "InverseKinematics", "inverse_kinematics",
+    ),
+    "motion.forward": ("ForwardKinematics", "forward_kinematics",),
+    "motion.jacobians": ("Jacobians", "jacobians", "InverseConditions", "inverse_conditions",),
+    "engine.conditioning": (
+        "inverse_condition", "inverse_condition_diag", "inverse_condition_svd",
+    ),
+    "analysis.singularities": (
+        "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point",
+        "orientation_margin", "workspace_margin", "Curves", "workspace_boundary",
+        "constant_orientation_boundary", "parallel_singularity_curves",
+    ),
+    "analysis.isotropy": (
+        "ISOTROPIC_THETA", "characteristic_length", "isotropic_pose", "gamma_angles",
+        "CharacteristicLengthFit", "fit_characteristic_length", "IsotropySearch",
+        "isotropy_search",
+    ),
+    "analysis.orientation": (
+        "MATRICES", "OrientationOptimum", "best_over_theta", "reachable_theta_arcs",
+    ),
+    "analysis.index": ("DesignIndex", "ModeIndex", "design_index",),
+    "analysis.loci": ("PositionGrid", "position_grid", "Loci", "compute_loci", "global_index",),
+    "analysis.symmetry": (
+        "Symmetry", "SYMMETRIES", "apply_symmetry", "mode_of_signs", "symmetry_between",
+    ),
+    "analysis.table1": ("PAPER_TABLE1", "Table1", "table1",),
+    "motion.assembly": (
+        "AssemblyModes", "AssemblyBatch", "assembly_modes", "solve_assembly",
+        "assembly_modes_batch",
+    ),
+    "motion.direct": (
+        "DirectKinematics", "direct_kinematics", "direct_kinematics_batch", "fk_report",
+    ),
+    "motion.paths": ("PathStudy", "path_study", "path_report", "read_path_csv",),
+}
+_WHERE = {}
+for _module, _names in _API.items():
+    for _entry in _names:
+        _name, _, _attr = _entry.partition("=")
+        _WHERE[_name] = (_module, _attr or _name)
+del _module, _names, _entry, _name, _attr
 
-# assembly modes (every direct-kinematics solution) and trajectories across working modes (issue 10)
-from .motion.assembly import (  # noqa: E402
-    AssemblyBatch, AssemblyModes, assembly_modes, assembly_modes_batch, solve_assembly,
-)
-from .motion.direct import DirectKinematics, direct_kinematics, direct_kinematics_batch, fk_report  # noqa: E402
-from .motion.paths import PathStudy, path_report, path_study, read_path_csv  # noqa: E402
+__all__ = list(_WHERE)
 
-__all__ += [
-    "AssemblyModes", "AssemblyBatch", "assembly_modes", "solve_assembly", "assembly_modes_batch",
-    "DirectKinematics", "direct_kinematics", "direct_kinematics_batch", "fk_report",
-    "PathStudy", "path_study", "path_report", "read_path_csv",
-]
+#: the layers, reachable as attributes (``prr3.analysis``) as they were when they were imported eagerly
+_LAYERS = frozenset({"arch", "engine", "motion", "analysis", "atlas", "plotting", "article", "explore",
+                     "cli"})
 
 # the module paths before the layout in layers (prr3.loci, prr3.design, ...) keep working
-import sys as _sys  # noqa: E402
-import types as _types  # noqa: E402
-
-from . import _moved  # noqa: E402
-
 _moved.install()
 
 #: public functions named like an old module path (``prr3.jacobians``, ``prr3.table1``)
@@ -106,6 +112,17 @@ _sys.modules[__name__].__class__ = _Package
 
 
 def __getattr__(name):
+    where = _WHERE.get(name)
+    if where is not None:
+        value = getattr(_importlib.import_module("prr3." + where[0]), where[1])
+        globals()[name] = value  # found once; later lookups do not come here
+        return value
+    if name in _LAYERS:
+        return _importlib.import_module("prr3." + name)
     if name in _moved.MOVED:
         return _moved.resolve(name)
     raise AttributeError(f"module 'prr3' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__) | _LAYERS)

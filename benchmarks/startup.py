@@ -1,0 +1,60 @@
+"""Start-up of fresh processes: ``import prr3``, ``prr3 --help``, one ``pose``.
+
+    python benchmarks/startup.py [--runs 7] [--json FILE]
+
+Each command runs ``--runs`` times in a new interpreter after one warm-up run (the numba
+cache on disk is warm: a fresh install's first call also compiles, see the README); the
+figure quoted is the median wall time, beside the fastest and slowest, with the machine
+and its load average.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from loci import cpu_model  # noqa: E402
+
+COMMANDS = {
+    "import prr3": [sys.executable, "-c", "import prr3"],
+    "prr3 --help": [sys.executable, "-m", "prr3", "--help"],
+    "prr3 pose (theta given)": [sys.executable, "-m", "prr3", "pose", "--x", "10", "--y", "20", "--theta", "0.3",
+                                "--mode", "1", "--json"],
+    "prr3 pose (best over theta)": [sys.executable, "-m", "prr3", "pose", "--x", "10", "--y", "20", "--mode", "1",
+                                    "--json"],
+}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--runs", type=int, default=7, help="timed runs per command (default 7)")
+    p.add_argument("--json", default=None, help="also write the results here")
+    a = p.parse_args(argv)
+    load0 = os.getloadavg()[0]
+    res = {}
+    for name, cmd in COMMANDS.items():
+        ts = []
+        for k in range(a.runs + 1):
+            t = time.perf_counter()
+            subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+            if k:  # the first run warms the disk caches
+                ts.append(time.perf_counter() - t)
+        res[name] = {"median_s": statistics.median(ts), "min_s": min(ts), "max_s": max(ts)}
+        print(f"{name:28s}: median {statistics.median(ts):.3f} s (fastest {min(ts):.3f}, slowest {max(ts):.3f}; "
+              f"{a.runs} fresh processes)", flush=True)
+    print(f"machine: {cpu_model()}, {os.cpu_count()} cores, load average {load0:.2f} -> {os.getloadavg()[0]:.2f}")
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
