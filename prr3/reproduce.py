@@ -73,6 +73,10 @@ GRID_DEFAULTS = {"step": 5.0, "exact_step": 2.5, "n_theta": 360}
 def notebooks(only=None) -> list:
     """The notebooks of the paper, in order (``notebooks/NN_*.ipynb``)."""
     nbs = sorted(p for p in NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb"))
+    if only is not None and any(not str(o).strip() for o in only):
+        # every name starts with "": an empty shell variable would rerun every notebook
+        raise ValueError("--only: an empty name matches every notebook; give a prefix such as 01, "
+                         f"choose from {', '.join(p.stem for p in nbs)}")
     if only:
         sel = [p for p in nbs if any(p.stem.startswith(o) or p.name == o for o in only)]
         missing = [o for o in only if not any(p.stem.startswith(o) or p.name == o for p in nbs)]

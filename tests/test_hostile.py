@@ -741,6 +741,16 @@ def test_reproduce_parameter_values_as_typed(tmp_path):
     one_line_error(*cli("reproduce", "--out", tmp_path / "o", "-p", "n_theta", "7"), "parameter n_theta")
     one_line_error(*cli("reproduce", "--out", tmp_path / "o", "-p", "out_dir", "/tmp"), "unknown parameter")
     one_line_error(*cli("reproduce", "--only", "99"), "--only: no notebook matches 99")
+    one_line_error(*cli("reproduce", "--only", ""), "--only: an empty name matches every notebook")
+    one_line_error(*cli("reproduce", "--only", "01", " "), "--only: an empty name matches every notebook")
+
+
+def test_index_json_still_prints_its_estimate_on_stderr():
+    p = Proc("index", "--step", 1, "--n-theta", 20000, "--modes", 1, "--json")  # minutes of work
+    p.wait_for(lambda: "rough estimate" in p.stderr, what="the estimate")
+    p.signal(signal.SIGINT)
+    assert p.finish(timeout=20) == 130
+    assert p.stderr.startswith("index: ") and p.out == "", (p.stderr, p.out)
 
 
 # --- 11. figure drift is visible, and the tests write nowhere in the checkout -------------------------

@@ -111,7 +111,7 @@ def _cmd_index(a):
     cost = checks.check_grid_cost(f"index --step {a.step:g} --n-theta {a.n_theta} with {n_modes} mode(s)",
                                   checks.grid_cost(g.x.size * g.y.size, a.n_theta, n_modes, "exact"),
                                   hint="use a larger --step or a smaller --n-theta")
-    if not (a.quiet or a.json) and cost.seconds > 20:
+    if not a.quiet and cost.seconds > 20:  # on stderr: with --json too, stdout is the JSON alone
         print(f"index: {cost.describe()} (a rough estimate)", file=sys.stderr)
     r = interruptible(design_index, d, modes=modes, step=a.step, n_theta=a.n_theta,
                       progress=not (a.quiet or a.json))  # Ctrl-C stops it at once
