@@ -787,3 +787,27 @@ def test_zz_checkout_whole_and_collectable():
                        cwd=ROOT, capture_output=True, text=True, env=_env(), timeout=300)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     assert "notebooks/01_kinematics.ipynb::Cell 0" in r.stdout and "tests/test_hostile.py::" in r.stdout
+
+
+# --- checks before any work (issue 21) ------------------------------------------------------------
+
+def test_atlas_cache_that_is_a_file_is_refused_before_any_work(tmp_path, monkeypatch):
+    import prr3.atlas.sweep as sweep
+
+    def never(*args, **kwargs):
+        raise AssertionError("the atlas ran before its --cache was checked")
+
+    monkeypatch.setattr(sweep, "run_atlas", never)
+    cache = tmp_path / "cache"
+    cache.write_text("not a folder")
+    one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--step", "25", "--n-theta", "36",
+                        "--out", tmp_path / "a.nc", "--cache", cache), "--cache must be a folder")
+    one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--step", "25", "--n-theta", "36",
+                        "--out", tmp_path / "a.nc", "--cache", cache / "sub"), "--cache", "is a file")
+
+
+def test_pdf_without_chromium_is_refused_before_the_site_is_built(tmp_path, monkeypatch):
+    monkeypatch.setenv("PRR3_CHROMIUM", str(tmp_path / "no-such-chromium"))
+    site = tmp_path / "site"
+    one_line_error(*cli("pdf", "--site", site, "--out", tmp_path / "a.pdf"), "chromium not found")
+    assert not site.exists()

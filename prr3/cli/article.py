@@ -33,14 +33,17 @@ def _article_pdf(out=None, site=None) -> int:
     """
     from pathlib import Path
 
-    from ..article.pdf import DEFAULT_PDF, build_pdf
+    from ..article.pdf import DEFAULT_PDF, build_pdf, find_chromium
     from ..article.site import build_site
     if site is not None and Path(site).exists() and not Path(site).is_dir():
         raise ValueError(f"--site must be a folder, {str(site)!r} is a file")
+    chromium = find_chromium()
+    if chromium is None:  # said before the site is built, not after
+        raise ValueError("pdf: chromium not found (apt-get install chromium, or set PRR3_CHROMIUM)")
     art = build_site(site)
     for w in art.warnings:
         print(f"warning: {w}", file=sys.stderr)
-    pdf = build_pdf(art.index, DEFAULT_PDF if out is None else out)
+    pdf = build_pdf(art.index, DEFAULT_PDF if out is None else out, chromium=chromium)
     print(f"wrote {pdf}", file=sys.stderr)
     return 0
 

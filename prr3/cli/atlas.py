@@ -56,6 +56,8 @@ def _cmd_atlas(a):
         raise UsageError(f"{PROG} atlas: --scheduler must be an address such as tcp://127.0.0.1:8786")
     out = checks.output_file("--out", a.out)
     cache = None if a.no_cache else (a.cache if a.cache is not None else default_cache(str(out)))
+    if cache is not None:  # before any cluster starts or any chunk is computed
+        cache = checks.output_dir("--cache", cache)
     run = run_atlas(spec, workers=a.workers, scheduler=a.scheduler, threads=a.threads, cache=cache,
                     chunk=a.chunk, progress=not a.quiet)
     write_atlas(run.dataset, str(out))
