@@ -811,3 +811,67 @@ def test_pdf_without_chromium_is_refused_before_the_site_is_built(tmp_path, monk
     site = tmp_path / "site"
     one_line_error(*cli("pdf", "--site", site, "--out", tmp_path / "a.pdf"), "chromium not found")
     assert not site.exists()
+
+
+# --- app: a busy port, and the stop signals (issue 21) ---------------------------------------------
+
+def _free_port() -> int:
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_app_on_a_busy_port_says_so_in_one_line():
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        one_line_error(*cli("app", "--port", port), f"--port {port}", "is in use")
+
+
+def test_app_sigterm_while_serving_exits_143(tmp_path):
+    import socket
+    port = _free_port()
+    p = Proc("app", "--port", port)
+
+    def listening():
+        with socket.socket() as s:
+            return s.connect_ex(("127.0.0.1", port)) == 0
+
+    p.wait_for(listening, timeout=120, what="Voila listening")
+    p.signal(signal.SIGTERM)
+    assert p.finish(timeout=60) == 143, p.stderr
+    assert "interrupted by SIGTERM" in p.stderr.strip().splitlines()[-1], p.stderr
+
+
+def test_app_ctrl_c_while_serving_exits_130(tmp_path):
+    import socket
+    port = _free_port()
+    p = Proc("app", "--port", port)
+
+    def listening():
+        with socket.socket() as s:
+            return s.connect_ex(("127.0.0.1", port)) == 0
+
+    p.wait_for(listening, timeout=120, what="Voila listening")
+    p.signal(signal.SIGINT, group=True)  # to the process group, as a terminal's Ctrl-C
+    assert p.finish(timeout=60) == 130, p.stderr
+    assert "interrupted by SIGINT" in p.stderr.strip().splitlines()[-1], p.stderr
+
+
+def test_app_sigint_to_its_process_alone_stops_voila_too(tmp_path):
+    import socket
+    port = _free_port()
+    p = Proc("app", "--port", port)
+
+    def listening():
+        with socket.socket() as s:
+            return s.connect_ex(("127.0.0.1", port)) == 0
+
+    p.wait_for(listening, timeout=120, what="Voila listening")
+    kids = p.descendants()
+    p.signal(signal.SIGINT)
+    assert p.finish(timeout=60) == 130, p.stderr
+    assert gone(kids), "Voila outlived the command"

@@ -31,6 +31,7 @@ from pathlib import Path
 
 from ..arch.design import PAPER_DESIGN
 from ..analysis.isotropy import ISOTROPIC_THETA
+from ..errors import Interrupted
 from .widgets import MapExplorer, PoseExplorer
 
 __all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve"]
@@ -196,8 +197,24 @@ def voila_command(notebook, port: int = DEFAULT_PORT, open_browser: bool = False
     return cmd
 
 
+def _check_port_free(port: int) -> None:
+    """Refuse a port that something on 127.0.0.1 already listens on (Voila would fail, later and at length)."""
+    import socket
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as Voila's server binds
+        try:
+            s.bind(("127.0.0.1", int(port)))
+        except OSError as e:
+            raise ValueError(f"--port {port}: 127.0.0.1:{port} is in use ({e.strerror or e}); "
+                             "choose another --port") from None
+
+
 def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = False) -> int:
-    """Serve the explorer on ``http://127.0.0.1:port/`` until interrupted (Ctrl-C); return Voilà's status.
+    """Serve the explorer on ``http://127.0.0.1:port/`` until Voilà stops; return its status.
+
+    A stop signal (Ctrl-C, SIGTERM, SIGHUP) stops Voilà too and is raised, once it has stopped,
+    as :class:`prr3.errors.Interrupted` (the command exits 128 + the signal).  A port in use is
+    refused (ValueError) before anything starts.
 
     Parameters
     ----------
@@ -209,6 +226,7 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
     if importlib.util.find_spec("voila") is None:
         raise ValueError("app: Voila is not installed (pip install -r requirements.txt)")
     import nbformat
+    _check_port_free(port)
     with tempfile.TemporaryDirectory(prefix="prr3-app-") as tmp:
         nb_path = Path(tmp) / "prr3-explorer.ipynb"
         nbformat.write(app_notebook(design), nb_path)
@@ -217,17 +235,30 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
         env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(Path(tmp) / "jupyter"), env.get("JUPYTER_PATH")) if p)
         print(f"prr3 app: serving the explorer on http://127.0.0.1:{port}/ (Ctrl-C stops it)", file=sys.stderr)
         proc = subprocess.Popen(voila_command(nb_path, port, open_browser), cwd=tmp, env=env)
-        # SIGTERM to this process stops Voila too (which stops its kernels); Ctrl-C reaches
-        # Voila by itself (same process group), and this process waits for it to finish
-        previous = signal.signal(signal.SIGTERM, lambda signum, frame: proc.terminate())
+        stopped_by = []  # the stop signal, once one came: the command then exits 128 + it
+
+        def terminate(signum, frame):  # SIGTERM/SIGHUP stop Voila too (which stops its kernels)
+            stopped_by.append(signum)
+            proc.terminate()
+
+        previous = {sig: signal.signal(sig, terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
         try:
             while True:
                 try:
-                    return proc.wait()
+                    status = proc.wait()
+                    break
                 except KeyboardInterrupt:
-                    continue
+                    # a terminal's Ctrl-C reaches Voila too (same process group), a SIGINT sent to
+                    # this process alone does not: stop it either way, and wait for it to finish
+                    stopped_by.append(signal.SIGINT)
+                    if proc.poll() is None:
+                        proc.terminate()
+            if stopped_by:
+                raise Interrupted(stopped_by[0])
+            return status
         finally:
-            signal.signal(signal.SIGTERM, previous)
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
             if proc.poll() is None:
                 proc.kill()
                 proc.wait()
