@@ -265,6 +265,29 @@ def memory_budget() -> int:
     return MEMORY_MAX if avail is None else min(MEMORY_MAX, int(0.7 * avail))
 
 
+#: worker processes of a local Dask cluster per core, at most: more only share the cores and the memory
+WORKERS_PER_CORE_MAX = 4
+#: planned memory of one local worker process: 190 MiB measured with prr3 and its kernels loaded
+#: (2 cores, numba 0.68), plus a chunk's grids
+WORKER_BYTES = 250 * 2**20
+
+
+def local_workers(name: str, workers: int, cores: int) -> int:
+    """Refuse more local worker processes than the machine holds (ValueError, one line with the estimate).
+
+    At most :data:`WORKERS_PER_CORE_MAX` per core, and no more than fit in the memory
+    budget (:func:`memory_budget`) at :data:`WORKER_BYTES` each.
+    """
+    cores = max(1, int(cores))
+    budget = memory_budget()
+    allowed = max(1, min(WORKERS_PER_CORE_MAX * cores, int(budget // WORKER_BYTES)))
+    if int(workers) > allowed:
+        raise ValueError(f"{name} {int(workers)}: at most {allowed} worker processes on this machine ({cores} cores, "
+                         f"at most {WORKERS_PER_CORE_MAX} per core; each needs about {_size(WORKER_BYTES)}, "
+                         f"{int(workers)} would need {_size(int(workers) * WORKER_BYTES)} of {_size(budget)})")
+    return int(workers)
+
+
 def check_grid_cost(what: str, cost: GridCost, hint: str = "") -> GridCost:
     """Refuse (ValueError, one line with the estimate) a computation that would not fit in memory."""
     budget = memory_budget()

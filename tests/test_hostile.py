@@ -875,3 +875,18 @@ def test_app_sigint_to_its_process_alone_stops_voila_too(tmp_path):
     p.signal(signal.SIGINT)
     assert p.finish(timeout=60) == 130, p.stderr
     assert gone(kids), "Voila outlived the command"
+
+
+def test_atlas_more_workers_than_the_machine_holds_is_refused_before_any_work(tmp_path, monkeypatch):
+    import prr3.atlas.sweep as sweep
+    from prr3.atlas.cluster import cores
+    from prr3.atlas.spec import atlas_spec
+
+    real_run_atlas = sweep.run_atlas
+    monkeypatch.setattr(sweep, "run_atlas", lambda *a, **k: pytest.fail("the atlas ran with 1024 workers"))
+    line = one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--step", "25", "--n-theta", "36",
+                               "--out", tmp_path / "a.nc", "--workers", "1024"), "--workers 1024: at most")
+    assert f"({cores()} cores, at most {checks.WORKERS_PER_CORE_MAX} per core" in line
+    # the API refuses it too, before any process starts
+    with pytest.raises(ValueError, match="workers 1024: at most"):
+        real_run_atlas(atlas_spec("3-PRR", vary=[("r", 50, 60, 2)], step=25.0, n_theta=36), workers=1024)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import checks
 from ..arch import get as get_arch
 from .chunkcache import ChunkCache
 from ..analysis.index import design_index
@@ -143,6 +144,9 @@ def run_atlas(spec: AtlasSpec, workers: int | None = None, scheduler: str | None
         values = np.full((spec.n_designs, n_values), np.nan)
         done = np.zeros(spec.n_designs, dtype=bool)
         rejected = ()
+    if scheduler is None and processes and workers is not None:
+        from .cluster import cores
+        checks.local_workers("workers", workers, cores())  # before any process starts
     reused = int(done.sum())
     todo = np.flatnonzero(~done)
     n_chunks, seconds = 0, 0.0

@@ -55,6 +55,9 @@ def _cmd_atlas(a):
     if a.scheduler is not None and not a.scheduler.strip():
         raise UsageError(f"{PROG} atlas: --scheduler must be an address such as tcp://127.0.0.1:8786")
     out = checks.output_file("--out", a.out)
+    if a.workers is not None:
+        from ..atlas.cluster import cores
+        checks.local_workers("--workers", a.workers, cores())
     cache = None if a.no_cache else (a.cache if a.cache is not None else default_cache(str(out)))
     if cache is not None:  # before any cluster starts or any chunk is computed
         cache = checks.output_dir("--cache", cache)
