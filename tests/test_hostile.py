@@ -890,3 +890,34 @@ def test_atlas_more_workers_than_the_machine_holds_is_refused_before_any_work(tm
     # the API refuses it too, before any process starts
     with pytest.raises(ValueError, match="workers 1024: at most"):
         real_run_atlas(atlas_spec("3-PRR", vary=[("r", 50, 60, 2)], step=25.0, n_theta=36), workers=1024)
+
+
+# --- answers at the edges of the accepted range (issue 21) ---------------------------------------
+
+def test_fk_with_a_joint_at_its_limit_gives_every_det_A():
+    import json
+
+    from prr3 import RPRDesign
+    rc, out, err = cli("fk", "--arch", "3-RPR", "--q", "100", "200", "200", "--json")  # rho_1 = rho_min
+    assert rc == 0, err
+    sols = json.loads(out)["solutions"]
+    assert len(sols) == 2
+    d = RPRDesign()
+    for s in sols:  # det A from the pose alone: rows [w_i, w_i . E (c_i - p)], w_i = c_i - a_i
+        p = np.array([s["x"], s["y"]])
+        ang = s["theta"] + np.radians([210.0, 330.0, 90.0])
+        c = p + d.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+        w = c - d.A
+        rel = c - p
+        A = np.column_stack([w, w[:, 0] * -rel[:, 1] + w[:, 1] * rel[:, 0]])
+        assert s["det_A"] is not None
+        assert s["det_A"] == pytest.approx(np.linalg.det(A), rel=1e-9)
+
+
+def test_fk_where_the_legs_cannot_close_says_so_not_self_motion():
+    import json
+    rc, out, err = cli("fk", "--q", "1e15", "1e15", "1e15", "--json")
+    assert (rc, json.loads(out)["solutions"]) == (0, []), err
+    rc, out, err = cli("fk", "--q", "1e15", "1e15", "1e15")
+    assert rc == 0 and "0 assembly modes: no pose of the platform closes the three legs" in out, (out, err)
+    assert "self-motion" not in out + err

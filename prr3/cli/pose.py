@@ -100,7 +100,8 @@ def _cmd_fk(a):
     arch = d.architecture
     fk = direct_kinematics(d, a.q)
     print(f"{arch.name} at {arch.joint} = ({', '.join(f'{v:g}' for v in a.q)}) {arch.joint_unit}: "
-          f"{fk.count} assembly mode{'s' if fk.count != 1 else ''}")
+          f"{fk.count} assembly mode{'s' if fk.count != 1 else ''}"
+          + ("" if fk.count else ": no pose of the platform closes the three legs"))
     for s in rep["solutions"]:
         sv = "".join({1: "+", -1: "\u2212", 0: "0"}[v] for v in s["signs"])
         mode = f"({sv}) on a serial singularity" if s["mode"] is None else f"mode {s['mode']} ({sv})"

@@ -93,15 +93,31 @@ def _validate(base_points, platform_points, lengths):
         raise ValueError(f"lengths must be positive (0 < d_i < inf, mm), got {lengths!r}")
     size = max(float(np.max(np.abs(b))) if b.size else 0.0, float(np.max(np.abs(p))) if p.size else 0.0,
                float(np.max(d)) if d.size else 0.0)
-    spread = np.max(np.linalg.norm(p - p.mean(axis=-2, keepdims=True), axis=-1), axis=-1)
-    if np.any(spread <= 1e-12 * size):
-        raise ValueError("platform_points: the three platform points coincide, so the platform's "
-                         "orientation is undetermined (a continuum of solutions)")
     shape = np.broadcast_shapes(b.shape[:-2], p.shape[:-2], d.shape[:-1])
     b = np.broadcast_to(b, shape + (3, 2)).reshape(-1, 3, 2)
     p = np.broadcast_to(p, shape + (3, 2)).reshape(-1, 3, 2)
     d = np.broadcast_to(d, shape + (3,)).reshape(-1, 3)
-    return b, p, d, shape
+    apart = _cannot_close(b, p, d)
+    spread = np.max(np.linalg.norm(p - p.mean(axis=-2, keepdims=True), axis=-1), axis=-1)
+    # a platform tiny beside its legs is one that cannot close them, not one of undetermined orientation
+    if np.any((spread <= 1e-12 * size) & ~apart):
+        raise ValueError("platform_points: the three platform points coincide, so the platform's "
+                         "orientation is undetermined (a continuum of solutions)")
+    return b, p, d, shape, apart
+
+
+def _cannot_close(b, p, d) -> np.ndarray:
+    """Problems (n,) that have no assembly because two legs cannot reach each other's platform point.
+
+    C_i = B_i + d_i u_i with |u_i| = 1, so |C_i - C_j| = |p_i - p_j| can only lie within
+    |B_i - B_j| -+ (d_i + d_j): a necessary condition, decided before any root is sought
+    (far outside the range of the solvers' scaling, e.g. legs of 1e15 mm on a 100 mm platform).
+    """
+    out = np.zeros(b.shape[0], dtype=bool)
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        gap = np.abs(np.linalg.norm(b[:, i] - b[:, j], axis=-1) - np.linalg.norm(p[:, i] - p[:, j], axis=-1))
+        out |= gap > (d[:, i] + d[:, j]) * (1.0 + 1e-9)
+    return out
 
 
 def _normalise(b, p, d):
@@ -187,7 +203,7 @@ def assembly_modes_batch(base_points, platform_points, lengths, n_scan: int = N_
     """
     if int(n_scan) != n_scan or n_scan < 16:
         raise ValueError(f"n_scan must be an integer >= 16, got {n_scan!r}")
-    b0, p0, d0, shape = _validate(base_points, platform_points, lengths)
+    b0, p0, d0, shape, apart = _validate(base_points, platform_points, lengths)
     b, p, d, cb, cp, scl = _normalise(b0, p0, d0)
     nb = b.shape[0]
     q, e = relative(b, p)
@@ -213,7 +229,8 @@ def assembly_modes_batch(base_points, platform_points, lengths, n_scan: int = N_
     good = np.isfinite(err) & (err <= RTOL)
     continuum = flat.copy()
     continuum[np.unique(it2[good][_self_motion(q, e, d, it2[good], th2[good])])] = True
-    good &= ~continuum[it2]
+    continuum &= ~apart  # no assembly at all, whatever the scaled closure function looks like
+    good &= ~continuum[it2] & ~apart[it2]
     it2, X, th2, rt2, err = it2[good], X[good], _wrap(th2[good]), rt2[good], err[good]
     poses, count, resid, byp, bys = _merge(nb, it2, X, th2, rt2, err)
     # back to the caller's frame and units: X = s X' + c_B - Rot(theta) c_P

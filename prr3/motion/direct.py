@@ -155,7 +155,8 @@ def direct_kinematics(design, q) -> DirectKinematics:
     if k:
         mode_J = mode_of_signs(np.where(signs == 0, 1, signs))
         mode = np.where(serial, 0, mode_J).astype(np.int64)
-        det_A = np.asarray(jacobians(design, x, y, th, mode_J).det_A, dtype=float)
+        # the tolerance of the branch signs above: a joint found a rounding beyond its limit is at it
+        det_A = np.asarray(jacobians(design, x, y, th, mode_J, tolerance=_END_TOL).det_A, dtype=float)
     else:
         det_A = np.zeros(0)
     return DirectKinematics(design=design, q=q.copy(), poses=sol.poses, m=m, signs=signs, mode=mode,

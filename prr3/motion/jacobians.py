@@ -45,13 +45,14 @@ class Jacobians:
     det_A: np.ndarray
 
 
-def jacobians(design, x, y, theta, mode) -> Jacobians:
+def jacobians(design, x, y, theta, mode, tolerance: float = 0.0) -> Jacobians:
     """Compute A, B, A_bar, K_bar and det A at poses (x, y, theta) in working modes.
 
-    Parameters are those of :func:`prr3.inverse_kinematics`; unreachable poses
-    give NaN matrices (see ``result.ik.reachable``).
+    Parameters are those of :func:`prr3.inverse_kinematics` (``tolerance`` included: a leg
+    that far beyond the end of its range is taken at the end); unreachable poses give NaN
+    matrices (see ``result.ik.reachable``).
     """
-    ik = inverse_kinematics(design, x, y, theta, mode)
+    ik = inverse_kinematics(design, x, y, theta, mode, tolerance=tolerance)
     A = np.concatenate([ik.w, -ik.k[..., None]], axis=-1)
     A_bar = A.copy()
     A_bar[..., 2] /= design.L
