@@ -921,3 +921,55 @@ def test_fk_where_the_legs_cannot_close_says_so_not_self_motion():
     rc, out, err = cli("fk", "--q", "1e15", "1e15", "1e15")
     assert rc == 0 and "0 assembly modes: no pose of the platform closes the three legs" in out, (out, err)
     assert "self-motion" not in out + err
+
+
+# --- a bad --scheduler is diagnosed in seconds (issue 21) ------------------------------------------
+
+def _server(reply=None):
+    """A loopback server that accepts and then sends ``reply`` (or nothing) and holds the connection."""
+    import socket
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    s.listen()
+    held = []
+
+    def run():
+        while True:
+            try:
+                c, _ = s.accept()
+            except OSError:
+                return
+            held.append(c)
+            if reply:
+                c.sendall(reply)
+
+    threading.Thread(target=run, daemon=True).start()
+    return s, s.getsockname()[1]
+
+
+@pytest.mark.parametrize("reply, words", [
+    (None, "accepts connections but does not answer as a Dask scheduler within 1 s"),
+    (b"SSH-2.0-OpenSSH_9.2\r\n", "answers, but not as a Dask scheduler"),
+    (b"HTTP/1.0 200 OK\r\nContent-Length: 2\r\n\r\nhi", "answers, but not as a Dask scheduler"),
+])
+def test_a_scheduler_address_that_is_not_one_is_named_for_what_it_is(reply, words, monkeypatch):
+    import prr3.atlas.cluster as cl
+    monkeypatch.setattr(cl, "SCHEDULER_TIMEOUT", 1.0)
+    s, port = _server(reply)
+    try:
+        t0 = time.monotonic()
+        line = one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--out", "/tmp/never.nc",
+                                   "--scheduler", f"tcp://127.0.0.1:{port}"), "--scheduler", words)
+        assert time.monotonic() - t0 < 60, line  # it hung past 100 s
+        assert "memory" not in line
+    finally:
+        s.close()
+
+
+def test_a_scheduler_address_where_nothing_listens_is_refused():
+    import socket
+    with socket.socket() as s:  # a port that was free a moment ago, with no listener
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--out", "/tmp/never.nc",
+                        "--scheduler", f"tcp://127.0.0.1:{port}"), "--scheduler", "connection refused")

@@ -54,6 +54,9 @@ def _cmd_atlas(a):
     spec = atlas_spec(a.arch, vary=a.vary, fixed=fixed, modes=a.modes, step=a.step, n_theta=a.n_theta)
     if a.scheduler is not None and not a.scheduler.strip():
         raise UsageError(f"{PROG} atlas: --scheduler must be an address such as tcp://127.0.0.1:8786")
+    if a.scheduler is not None:  # in seconds, before any work: a silent port would hang the client
+        from ..atlas.cluster import check_scheduler
+        check_scheduler(a.scheduler, name="--scheduler")
     out = checks.output_file("--out", a.out)
     if a.workers is not None:
         from ..atlas.cluster import cores
