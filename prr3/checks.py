@@ -223,9 +223,9 @@ class GridCost:
         return GridCost(self.positions + other.positions, self.poses + other.poses,
                         max(self.bytes, other.bytes), self.seconds + other.seconds)
 
-    def describe(self) -> str:
+    def describe(self, what: str = "positions") -> str:
         """E.g. '4.0e+08 positions, about 41 GB of memory and 2.5 h'."""
-        return f"{self.positions:.3g} positions, about {_size(self.bytes)} of memory and {_duration(self.seconds)}"
+        return f"{self.positions:.3g} {what}, about {_size(self.bytes)} of memory and {_duration(self.seconds)}"
 
 
 def _size(b: float) -> str:
@@ -263,6 +263,43 @@ def memory_budget() -> int:
     except (OSError, ValueError, IndexError):
         pass
     return MEMORY_MAX if avail is None else min(MEMORY_MAX, int(0.7 * avail))
+
+
+#: the path command: at most this many poses; samples x modes a second (2 cores; 3.2e5 measured
+#: on a 10^5-sample circle, 8 modes); peak bytes of one piece of the study (10^4 samples at
+#: about 12 kB each) beside the poses themselves (24 bytes each); the largest file read
+PATH_ROWS_MAX = 10_000_000
+PATH_RATE = 3.0e5
+PATH_PIECE_BYTES = 10_000 * 12 * 2**10
+PATH_FILE_MAX = 2 * 2**30
+
+
+def path_file(name: str, path) -> Path:
+    """A path file that exists and is not larger than :data:`PATH_FILE_MAX` (ValueError otherwise)."""
+    p = _nonempty(name, path)
+    try:
+        size = p.stat().st_size
+    except OSError as e:
+        raise ValueError(f"{name}: cannot read {str(path)!r} ({e.strerror or e})") from None
+    if size > PATH_FILE_MAX:
+        raise ValueError(f"{name}: {str(path)!r} is {_size(size)}; at most {_size(PATH_FILE_MAX)} "
+                         f"(at most {PATH_ROWS_MAX:.0e} poses) are read")
+    return p
+
+
+def path_cost(rows: int, n_modes: int) -> GridCost:
+    """Estimated memory and time of the path study of ``rows`` poses in ``n_modes`` working modes."""
+    rows, n_modes = int(rows), int(n_modes)
+    return GridCost(rows, rows * n_modes, BYTES_BASE + 24 * rows + PATH_PIECE_BYTES, rows * n_modes / PATH_RATE)
+
+
+def check_path_cost(name: str, rows: int, n_modes: int) -> GridCost:
+    """Refuse a path of more than :data:`PATH_ROWS_MAX` poses (ValueError, one line with the estimate)."""
+    cost = path_cost(rows, n_modes)
+    if rows > PATH_ROWS_MAX:
+        raise ValueError(f"{name}: a path of {rows} poses in {n_modes} mode(s) would need "
+                         f"{cost.describe('poses')}; at most {PATH_ROWS_MAX:.0e} poses")
+    return check_grid_cost(f"{name}: a path of {rows} poses", cost)
 
 
 #: worker processes of a local Dask cluster per core, at most: more only share the cores and the memory

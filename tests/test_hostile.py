@@ -973,3 +973,42 @@ def test_a_scheduler_address_where_nothing_listens_is_refused():
         port = s.getsockname()[1]
     one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--out", "/tmp/never.nc",
                         "--scheduler", f"tcp://127.0.0.1:{port}"), "--scheduler", "connection refused")
+
+
+# --- the path command's work is bounded (issue 21) -------------------------------------------------
+
+def _path_csv(path, n):
+    t = np.linspace(0.0, 2 * np.pi, n)
+    rows = "\n".join(f"{50 * np.cos(a):.6f},{50 * np.sin(a):.6f},0.3" for a in t)
+    path.write_text("x,y,theta\n" + rows + "\n")
+    return path
+
+
+def test_path_with_more_poses_than_the_limit_is_refused_with_the_estimate(tmp_path, monkeypatch):
+    monkeypatch.setattr(checks, "PATH_ROWS_MAX", 10)
+    f = _path_csv(tmp_path / "p.csv", 11)
+    line = one_line_error(*cli("path", "--csv", f, "--json"), "--csv: a path of 11 poses in 8 mode(s)",
+                          "at most 1e+01 poses")
+    assert "memory" in line
+
+
+def test_a_path_file_too_large_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(checks, "PATH_FILE_MAX", 100)
+    f = _path_csv(tmp_path / "p.csv", 20)
+    one_line_error(*cli("path", "--csv", f), "--csv", "poses) are read")
+
+
+def test_a_long_path_is_studied_in_pieces_with_its_estimate_on_stderr(tmp_path, monkeypatch):
+    import json
+
+    import prr3.motion.paths as paths
+    monkeypatch.setattr(paths, "CHUNK", 64)  # pieces of 64 samples: the same answer as one study
+    monkeypatch.setattr(checks, "PATH_RATE", 100.0)  # so that this path "takes" more than 20 s
+    f = _path_csv(tmp_path / "p.csv", 500)
+    rc, out, err = cli("path", "--csv", f, "--json")
+    assert rc == 0 and err.startswith("path: 500 poses") and "rough estimate" in err, err
+    whole = prr3.path_report(prr3.PAPER_DESIGN, paths.read_path_csv(f), chunk=10**6)
+    got = json.loads(out)
+    for m, v in got["modes"].items():
+        assert v["feasible"] == whole["modes"][m]["feasible"]
+        assert v["min"] == whole["modes"][m]["min"]

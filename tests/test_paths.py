@@ -171,3 +171,25 @@ def test_read_path_csv_errors_name_the_line(tmp_path, text, match):
 def test_read_path_csv_missing_file(tmp_path):
     with pytest.raises(ValueError, match="cannot read"):
         prr3.read_path_csv(tmp_path / "nope.csv")
+
+
+@pytest.mark.parametrize("chunk", [1, 2, 7, 50])
+def test_path_report_in_pieces_is_the_whole_study(chunk):
+    """Pieces overlapping by one sample see every sign change between two of them (the path's
+    own test: a circle through singularities, every architecture)."""
+    from prr3.motion.paths import path_report
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 2 * np.pi, 151)
+    for name in prr3.architectures():
+        d = prr3.architecture(name).design()
+        P = np.stack([70 * np.cos(t) + rng.normal(0, 2, t.size), 50 * np.sin(t), 0.3 + 0.8 * np.sin(2 * t)], axis=1)
+        whole, pieces = prr3.path_study(d, P).as_dict(), path_report(d, P, chunk=chunk)
+        assert pieces["best"] == whole["best"] and pieces["n_poses"] == whole["n_poses"]
+        for m, w in whole["modes"].items():
+            p = pieces["modes"][m]
+            assert {k: p[k] for k in ("feasible", "serial", "parallel", "reachable")} == \
+                   {k: w[k] for k in ("feasible", "serial", "parallel", "reachable")}, (name, m)
+            for stat in ("min", "mean"):
+                for q in ("A_bar", "K_bar"):
+                    assert p[stat][q] == (None if w[stat][q] is None else pytest.approx(w[stat][q], rel=1e-12))
+    assert any(v["serial"] or v["parallel"] for v in whole["modes"].values())  # the path meets some

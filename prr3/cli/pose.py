@@ -1,6 +1,8 @@
 """The commands of one pose or one path: ``pose``, ``fk`` and ``path``."""
 from __future__ import annotations
 
+import sys
+
 from .. import checks
 from ..errors import to_json
 from .registry import _fmt, _n_theta, _num, add_design, arg, command, design
@@ -126,9 +128,14 @@ def _path_arguments(q):
 def _cmd_path(a):
     from ..motion.paths import path_report, read_path_csv
     d = design(a)
+    checks.path_file("--csv", a.csv)  # its size, before a byte is read
     poses = read_path_csv(a.csv)
     modes = None if a.modes is None else tuple(a.modes)
-    rep = path_report(d, poses, modes)
+    n_modes = len(d.architecture.modes if modes is None else set(modes))
+    cost = checks.check_path_cost("--csv", poses.shape[0], n_modes)
+    if cost.seconds > 20:  # on stderr, with --json too
+        print(f"path: {cost.describe('poses')} (a rough estimate)", file=sys.stderr)
+    rep = path_report(d, poses, modes)  # in pieces: the memory of 10^4 samples, whatever the path's length
     if a.json:
         print(to_json({"arch": rep["arch"], "modes": {m: {k: v[k] for k in ("feasible", "serial", "parallel",
                                                                                "min", "mean")}

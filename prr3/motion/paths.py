@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import csv
 import math
+from array import array
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,10 +42,12 @@ import numpy as np
 from .jacobians import inverse_conditions, jacobians
 from ..arch import architecture_of
 
-__all__ = ["PathStudy", "path_study", "path_report", "read_path_csv", "SINGULAR_TOL"]
+__all__ = ["PathStudy", "path_study", "path_report", "read_path_csv", "SINGULAR_TOL", "CHUNK"]
 
 #: Singular: (1/kappa(B))^2 <= SINGULAR_TOL (some m_i = 0), 1/kappa(A_bar) <= SINGULAR_TOL (det A = 0).
 SINGULAR_TOL = 1e-9
+#: Samples of a path studied at once by :func:`path_report` (about 12 kB each, all modes).
+CHUNK = 10_000
 
 
 def _check_poses(poses) -> np.ndarray:
@@ -117,6 +120,14 @@ class PathStudy:
                 "best": None if self.best is None else int(self.best)}
 
 
+def _best(md, ok, min_K):
+    """Feasible without a singularity (``ok``), the largest min 1/kappa(K_bar), ties: the lowest mode."""
+    if not ok.any():
+        return None
+    score = np.where(ok, min_K, -np.inf)
+    return int(md[ok & (score == score.max())].min())
+
+
 def path_study(design, poses, modes=None) -> PathStudy:
     """Evaluate a path of poses in working modes.
 
@@ -168,24 +179,63 @@ def path_study(design, poses, modes=None) -> PathStudy:
     stat = lambda f, Z: np.where(feasible, f(np.where(reach, Z, 0.0), axis=1), nan)  # noqa: E731
     min_A, mean_A = stat(np.min, A), stat(np.mean, A)
     min_K, mean_K = stat(np.min, K), stat(np.mean, K)
-    ok = feasible & ~serial & ~parallel
-    best = None
-    if ok.any():
-        score = np.where(ok, min_K, -np.inf)
-        best = int(md[ok & (score == score.max())].min())  # ties: the lowest mode number
+    best = _best(md, feasible & ~serial & ~parallel, min_K)
     return PathStudy(arch=arch.name, poses=P, modes=tuple(int(v) for v in md), reachable=reach,
                      A_bar=A, K_bar=K, det_A=np.where(reach, det, np.nan), feasible=feasible,
                      serial=serial, parallel=parallel, min_A_bar=min_A, mean_A_bar=mean_A,
                      min_K_bar=min_K, mean_K_bar=mean_K, best=best)
 
 
-def path_report(design, poses, modes=None) -> dict:
-    """JSON-ready path study (see :func:`path_study`, :meth:`PathStudy.as_dict`).
+def path_report(design, poses, modes=None, chunk: int | None = None) -> dict:
+    """JSON-ready path study (see :func:`path_study`, :meth:`PathStudy.as_dict`), in bounded memory.
 
     ``{"arch": ..., "n_poses": n, "modes": {"1": {"feasible": ..., "serial": ..., "parallel": ...,
     "reachable": samples, "min": {"A_bar": ..., "K_bar": ...}, "mean": {...}}, ...}, "best": M or None}``
+
+    A path longer than ``chunk`` samples (default :data:`CHUNK`) is studied in pieces of that
+    many samples that overlap by one, so that a sign change between two pieces is seen, and
+    the pieces' results are combined: the same answer as one study (means to round-off), with
+    the memory of one piece (about 12 kB a sample) instead of the whole path's.
     """
-    return path_study(design, poses, modes).as_dict()
+    chunk = CHUNK if chunk is None else int(chunk)
+    if chunk < 1:
+        raise ValueError(f"chunk must be a positive number of samples, got {chunk!r}")
+    P = _check_poses(poses)
+    n = P.shape[0]
+    if n <= chunk + 1:
+        return path_study(design, P, modes).as_dict()
+    feasible = serial = parallel = None
+    reachable = sum_A = sum_K = min_A = min_K = None
+    for start in range(0, n - 1, chunk):
+        st = path_study(design, P[start:start + chunk + 1], modes)
+        own = slice(0 if start == 0 else 1, None)  # the overlapping sample belongs to the piece before
+        r = st.reachable[:, own]
+        piece = (st.feasible, st.serial, st.parallel, r.sum(axis=1),
+                 np.where(r, st.A_bar[:, own], 0.0).sum(axis=1), np.where(r, st.K_bar[:, own], 0.0).sum(axis=1),
+                 np.nanmin(np.where(st.reachable, st.A_bar, np.nan), axis=1, initial=np.inf),
+                 np.nanmin(np.where(st.reachable, st.K_bar, np.nan), axis=1, initial=np.inf))
+        if feasible is None:
+            feasible, serial, parallel, reachable, sum_A, sum_K, min_A, min_K = piece
+        else:
+            feasible, serial, parallel = feasible & piece[0], serial | piece[1], parallel | piece[2]
+            reachable, sum_A, sum_K = reachable + piece[3], sum_A + piece[4], sum_K + piece[5]
+            min_A, min_K = np.minimum(min_A, piece[6]), np.minimum(min_K, piece[7])
+    md = np.asarray(st.modes)
+    nan = np.full(md.size, np.nan)
+    min_A, min_K = np.where(feasible, min_A, nan), np.where(feasible, min_K, nan)
+    mean_A, mean_K = np.where(feasible, sum_A / n, nan), np.where(feasible, sum_K / n, nan)
+    best = _best(md, feasible & ~serial & ~parallel, min_K)
+
+    def num(v):
+        v = float(v)
+        return v if math.isfinite(v) else None
+    out = {}
+    for j, m in enumerate(st.modes):
+        out[str(m)] = {"feasible": bool(feasible[j]), "serial": bool(serial[j]), "parallel": bool(parallel[j]),
+                       "reachable": int(reachable[j]),
+                       "min": {"A_bar": num(min_A[j]), "K_bar": num(min_K[j])},
+                       "mean": {"A_bar": num(mean_A[j]), "K_bar": num(mean_K[j])}}
+    return {"arch": st.arch, "n_poses": int(n), "modes": out, "best": best}
 
 
 def read_path_csv(path) -> np.ndarray:
@@ -208,27 +258,38 @@ def read_path_csv(path) -> np.ndarray:
     path = Path(path)
     name = str(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        with open(path, encoding="utf-8-sig", newline="") as f:
+            return _read_rows(name, csv.reader(f))
     except OSError as e:
         raise ValueError(f"{name}: cannot read the path file ({e.strerror or e})") from None
     except UnicodeDecodeError:
         raise ValueError(f"{name}: not a UTF-8 text file") from None
-    rows = [(i, row) for i, row in enumerate(csv.reader(text.splitlines()), start=1)
-            if any(cell.strip() for cell in row)]
-    if not rows:
+
+
+def _read_rows(name: str, reader) -> np.ndarray:
+    # row by row into a flat array of doubles: 24 bytes a pose, not a Python list of lists
+    header = None
+    line = 0
+    for row in reader:
+        line = reader.line_num
+        if any(cell.strip() for cell in row):
+            header = row
+            break
+    if header is None:
         raise ValueError(f"{name}: empty file; expected a header line x,y,theta and at least 2 rows")
-    line, header = rows[0]
     cols = [h.strip().lower() for h in header]
     missing = [c for c in ("x", "y", "theta") if c not in cols]
     if missing:
         raise ValueError(f"{name}, line {line}: the header must name the columns x, y, theta; "
                          f"missing {', '.join(missing)} (got {','.join(h.strip() for h in header)})")
     where = [cols.index(c) for c in ("x", "y", "theta")]
-    out = []
-    for line, row in rows[1:]:
+    out = array("d")
+    for row in reader:
+        if not any(cell.strip() for cell in row):
+            continue
+        line = reader.line_num
         if len(row) <= max(where):
             raise ValueError(f"{name}, line {line}: expected {len(cols)} values (x, y, theta), got {len(row)}")
-        vals = []
         for cname, k in zip(("x", "y", "theta"), where):
             cell = row[k].strip()
             try:
@@ -237,8 +298,7 @@ def read_path_csv(path) -> np.ndarray:
                 raise ValueError(f"{name}, line {line}: {cname} must be a number, got {cell!r}") from None
             if not math.isfinite(v):
                 raise ValueError(f"{name}, line {line}: {cname} must be finite, got {cell!r}")
-            vals.append(v)
-        out.append(vals)
-    if len(out) < 2:
-        raise ValueError(f"{name}, line {rows[-1][0]}: a path needs at least 2 rows of x,y,theta, got {len(out)}")
-    return np.array(out, dtype=np.float64)
+            out.append(v)
+    if len(out) < 6:
+        raise ValueError(f"{name}, line {line}: a path needs at least 2 rows of x,y,theta, got {len(out) // 3}")
+    return np.frombuffer(out, dtype=np.float64).reshape(-1, 3).copy()
