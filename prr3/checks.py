@@ -225,7 +225,7 @@ class GridCost:
 
     def describe(self, what: str = "positions") -> str:
         """E.g. '4.0e+08 positions, about 41 GB of memory and 2.5 h'."""
-        return f"{self.positions:.3g} {what}, about {_size(self.bytes)} of memory and {_duration(self.seconds)}"
+        return f"{self.positions:.3g} {what}, about {_size(self.bytes)} of memory and {duration(self.seconds)}"
 
 
 def _size(b: float) -> str:
@@ -235,7 +235,10 @@ def _size(b: float) -> str:
     return f"{b / 2**10:.3g} kB"
 
 
-def _duration(s: float) -> str:
+def duration(s: float) -> str:
+    """Seconds as a person reads them: '45 s', '12 min', '2.5 h', '71 days'."""
+    if s >= 2 * 86400:
+        return f"{s / 86400:.3g} days"
     if s >= 3600:
         return f"{s / 3600:.2g} h"
     if s >= 60:
@@ -300,6 +303,26 @@ def check_path_cost(name: str, rows: int, n_modes: int) -> GridCost:
         raise ValueError(f"{name}: a path of {rows} poses in {n_modes} mode(s) would need "
                          f"{cost.describe('poses')}; at most {PATH_ROWS_MAX:.0e} poses")
     return check_grid_cost(f"{name}: a path of {rows} poses", cost)
+
+
+#: the longest atlas accepted: an upper bound of its computing time on 2 cores, seconds (a week)
+ATLAS_SECONDS_MAX = 7 * 86400
+
+
+def check_atlas_cost(n_designs: int, positions: int, n_theta: int, n_modes: int) -> GridCost:
+    """Refuse an atlas whose estimated time exceeds :data:`ATLAS_SECONDS_MAX` (ValueError, one line).
+
+    ``positions``: the grid of the sweep's largest design; every design is costed as it, at
+    the rate of a whole grid (most of a grid is often out of the workspace), so this is an
+    upper bound: the full 41 x 41 atlas of the README is costed at 43 min and took 5.
+    """
+    one = grid_cost(positions, n_theta, n_modes, "exact")
+    cost = GridCost(int(n_designs), one.poses * int(n_designs), one.bytes, one.seconds * int(n_designs))
+    if cost.seconds > ATLAS_SECONDS_MAX:
+        raise ValueError(f"vary: {int(n_designs)} designs of up to {positions:.3g} positions each would take up to "
+                         f"about {duration(cost.seconds)} on 2 cores; the limit is {duration(ATLAS_SECONDS_MAX)} "
+                         "(fewer designs, a larger --step or a smaller --n-theta)")
+    return cost
 
 
 #: worker processes of a local Dask cluster per core, at most: more only share the cores and the memory

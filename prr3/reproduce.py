@@ -319,7 +319,7 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
 
 def _run(nbs, params, out, nb_out, fig_out, cost, log, papermill, PapermillExecutionError) -> int:
     if cost.seconds > 60:
-        print(f"reproduce: the largest computations alone take about {checks._duration(cost.seconds)} "
+        print(f"reproduce: the largest computations alone take about {checks.duration(cost.seconds)} "
               f"and {checks._size(cost.bytes)} of memory (a rough estimate)", file=log, flush=True)
     total = time.perf_counter()
     failed = []

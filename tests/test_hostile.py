@@ -1012,3 +1012,36 @@ def test_a_long_path_is_studied_in_pieces_with_its_estimate_on_stderr(tmp_path, 
     for m, v in got["modes"].items():
         assert v["feasible"] == whole["modes"][m]["feasible"]
         assert v["min"] == whole["modes"][m]["min"]
+
+
+# --- an atlas is bounded before its designs are checked one by one (issue 21) ---------------------
+
+def test_an_atlas_beyond_the_time_limit_is_refused_at_once_with_its_estimate(monkeypatch):
+    import prr3.atlas.spec as sp
+    calls = []
+    real = sp.check_arguments
+    monkeypatch.setattr(sp, "check_arguments", lambda *a, **k: calls.append(1) or real(*a, **k))
+    line = one_line_error(*cli("atlas", "--vary", "r", "20", "180", "1000", "--vary", "l", "50", "250", "1000",
+                               "--out", "/tmp/never.nc"), "vary: 1000000 designs", "would take up to about",
+                          "days on 2 cores; the limit is 7 days")
+    assert len(calls) <= 4, f"{len(calls)} designs checked before the refusal: {line}"  # the corners only
+
+
+def test_a_long_atlas_says_its_upper_bound_first(tmp_path, monkeypatch):
+    import prr3.atlas.sweep as sweep
+    def stop(*args, **kwargs):  # the estimate comes first; nothing is computed here
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(sweep, "run_atlas", stop)
+    rc, out, err = cli("atlas", "--vary", "r", "40", "160", "41", "--vary", "l", "100", "300", "41",
+                       "--out", tmp_path / "a.nc")
+    assert rc == 1 and err.startswith("atlas: 1681 designs, at most about "), err
+    assert "of computing on 2 cores (each costed as the sweep's largest design)" in err.splitlines()[0]
+
+
+def test_checking_a_large_sweep_shows_progress(capsys):
+    from prr3.atlas.spec import atlas_spec
+    atlas_spec("3-PRR", vary=[("r", 50, 150, 100), ("l", 100, 300, 100)], step=50, n_theta=36, progress=True)
+    assert "checking the designs" in capsys.readouterr().err
+    atlas_spec("3-PRR", vary=[("r", 50, 150, 100), ("l", 100, 300, 100)], step=50, n_theta=36)
+    assert capsys.readouterr().err == ""

@@ -17,16 +17,19 @@ rho_min >= rho_max) is refused, naming it.  :mod:`prr3.atlas.sweep` runs the swe
 """
 from __future__ import annotations
 
+import itertools
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+from .. import checks
 from ..arch import get as get_arch
 from .chunkcache import result_key
 from ..analysis.index import check_arguments
 
-__all__ = ["VALUES", "MAX_DESIGNS", "Axis", "AtlasSpec", "atlas_spec", "option_name"]
+__all__ = ["VALUES", "MAX_DESIGNS", "Axis", "AtlasSpec", "atlas_spec", "atlas_cost", "option_name"]
 
 #: The quantities of a design point, per mode: three global indices and the area (mm^2).
 VALUES = ("A_bar", "B", "K_bar", "area")
@@ -116,8 +119,33 @@ def _number(what, v) -> float:
     return x
 
 
+def atlas_cost(spec: AtlasSpec, modes=None, step=None, n_theta=None):
+    """Estimated memory and computing time (2 cores) of running ``spec`` (a ``checks.GridCost``).
+
+    Every design is costed as the largest workspace among the corners of the sweep (the
+    workspace grows with the lengths), at the spec's modes, step and n_theta unless given.
+    ValueError (one line) above ``checks.ATLAS_SECONDS_MAX``; None if no corner is a valid design.
+    """
+    A = get_arch(spec.arch)
+    modes = (spec.modes or None) if modes is None else modes
+    step = spec.step if step is None else step
+    n_theta = spec.n_theta if n_theta is None else n_theta
+    worst, nt = 0, None
+    for corner in itertools.product(*[(0, a.num - 1) for a in spec.axes]):
+        try:
+            d = A.design(**spec.parameters(int(np.ravel_multi_index(corner, spec.shape))))
+            _, st, nt = check_arguments(d, modes, step, n_theta)
+        except ValueError:
+            continue  # the design-by-design check names it
+        n = int(2.0 * A.extent(d) / st) + 1
+        worst = max(worst, n * n)
+    if not worst:
+        return None
+    return checks.check_atlas_cost(spec.n_designs, worst, nt, len(A.modes if modes is None else modes))
+
+
 def atlas_spec(arch: str = "3-PRR", vary=(), fixed=None, modes=None, step: float = 5.0,
-               n_theta: int = 360) -> AtlasSpec:
+               n_theta: int = 360, progress: bool = False) -> AtlasSpec:
     """Validate a sweep: every design of it is constructed and its index arguments checked.
 
     Parameters
@@ -137,10 +165,15 @@ def atlas_spec(arch: str = "3-PRR", vary=(), fixed=None, modes=None, step: float
         Grid step of the index, mm.
     n_theta : int
         Coarse theta samples of the exact optimiser.
+    progress : bool
+        A progress bar on stderr while a sweep of 10^4 designs or more is checked (about
+        1.5 ms a design).
 
     Returns
     -------
     AtlasSpec
+        Its estimated computing time (:func:`atlas_cost`) is checked against
+        ``checks.ATLAS_SECONDS_MAX`` before any design is checked one by one.
 
     Raises
     ------
@@ -193,8 +226,13 @@ def atlas_spec(arch: str = "3-PRR", vary=(), fixed=None, modes=None, step: float
     if n_designs > MAX_DESIGNS:
         raise ValueError(f"vary: {n_designs} designs; an atlas holds at most {MAX_DESIGNS}")
     spec = AtlasSpec(arch=A.name, fixed=fixed_t, axes=tuple(axes), modes=(), step=0.0, n_theta=0)
+    atlas_cost(spec, modes, step, n_theta)  # bounded before the designs are checked one by one
     checked = None
-    for i in range(n_designs):
+    designs = range(n_designs)
+    if progress and n_designs >= 10_000:
+        from tqdm import tqdm
+        designs = tqdm(designs, unit="design", desc="checking the designs", file=sys.stderr, leave=False)
+    for i in designs:
         p = spec.parameters(i)
         try:
             d = A.design(**p)

@@ -51,7 +51,8 @@ def _cmd_atlas(a):
     # (e.g. --rho-min 350 with the default rho_max 300 when rho-max is swept); atlas_spec refuses
     # an option of another architecture and checks every design of the sweep
     fixed = {k[len("design_"):]: v for k, v in vars(a).items() if k.startswith("design_") and v is not None}
-    spec = atlas_spec(a.arch, vary=a.vary, fixed=fixed, modes=a.modes, step=a.step, n_theta=a.n_theta)
+    spec = atlas_spec(a.arch, vary=a.vary, fixed=fixed, modes=a.modes, step=a.step, n_theta=a.n_theta,
+                      progress=not a.quiet)
     if a.scheduler is not None and not a.scheduler.strip():
         raise UsageError(f"{PROG} atlas: --scheduler must be an address such as tcp://127.0.0.1:8786")
     if a.scheduler is not None:  # in seconds, before any work: a silent port would hang the client
@@ -64,6 +65,11 @@ def _cmd_atlas(a):
     cache = None if a.no_cache else (a.cache if a.cache is not None else default_cache(str(out)))
     if cache is not None:  # before any cluster starts or any chunk is computed
         cache = checks.output_dir("--cache", cache)
+    from ..atlas.spec import atlas_cost
+    cost = atlas_cost(spec)
+    if not a.quiet and cost is not None and cost.seconds > 20:
+        print(f"atlas: {spec.n_designs} designs, at most about {checks.duration(cost.seconds)} of computing on 2 cores "
+              "(each costed as the sweep's largest design)", file=sys.stderr)
     run = run_atlas(spec, workers=a.workers, scheduler=a.scheduler, threads=a.threads, cache=cache,
                     chunk=a.chunk, progress=not a.quiet)
     write_atlas(run.dataset, str(out))
