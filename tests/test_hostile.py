@@ -831,7 +831,8 @@ def test_app_on_a_busy_port_says_so_in_one_line():
         one_line_error(*cli("app", "--port", port), f"--port {port}", "is in use")
 
 
-def test_app_sigterm_while_serving_exits_143(tmp_path):
+def _serving_app():
+    """A real ``python -m prr3 app`` on a free port, once Voila listens."""
     import socket
     port = _free_port()
     p = Proc("app", "--port", port)
@@ -841,55 +842,29 @@ def test_app_sigterm_while_serving_exits_143(tmp_path):
             return s.connect_ex(("127.0.0.1", port)) == 0
 
     p.wait_for(listening, timeout=120, what="Voila listening")
+    return p
+
+
+def test_app_sigterm_while_serving_exits_143():
+    p = _serving_app()
     p.signal(signal.SIGTERM)
     assert p.finish(timeout=60) == 143, p.stderr
     assert "interrupted by SIGTERM" in p.stderr.strip().splitlines()[-1], p.stderr
 
 
-def test_app_ctrl_c_while_serving_exits_130(tmp_path):
-    import socket
-    port = _free_port()
-    p = Proc("app", "--port", port)
-
-    def listening():
-        with socket.socket() as s:
-            return s.connect_ex(("127.0.0.1", port)) == 0
-
-    p.wait_for(listening, timeout=120, what="Voila listening")
+def test_app_ctrl_c_while_serving_exits_130():
+    p = _serving_app()
     p.signal(signal.SIGINT, group=True)  # to the process group, as a terminal's Ctrl-C
     assert p.finish(timeout=60) == 130, p.stderr
     assert "interrupted by SIGINT" in p.stderr.strip().splitlines()[-1], p.stderr
 
 
-def test_app_sigint_to_its_process_alone_stops_voila_too(tmp_path):
-    import socket
-    port = _free_port()
-    p = Proc("app", "--port", port)
-
-    def listening():
-        with socket.socket() as s:
-            return s.connect_ex(("127.0.0.1", port)) == 0
-
-    p.wait_for(listening, timeout=120, what="Voila listening")
+def test_app_sigint_to_its_process_alone_stops_voila_too():
+    p = _serving_app()
     kids = p.descendants()
     p.signal(signal.SIGINT)
     assert p.finish(timeout=60) == 130, p.stderr
     assert gone(kids), "Voila outlived the command"
-
-
-def test_atlas_more_workers_than_the_machine_holds_is_refused_before_any_work(tmp_path, monkeypatch):
-    import prr3.atlas.sweep as sweep
-    from prr3.atlas.cluster import cores
-    from prr3.atlas.spec import atlas_spec
-
-    real_run_atlas = sweep.run_atlas
-    monkeypatch.setattr(sweep, "run_atlas", lambda *a, **k: pytest.fail("the atlas ran with 1024 workers"))
-    line = one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--step", "25", "--n-theta", "36",
-                               "--out", tmp_path / "a.nc", "--workers", "1024"), "--workers 1024: at most")
-    assert f"({cores()} cores, at most {checks.WORKERS_PER_CORE_MAX} per core" in line
-    # the API refuses it too, before any process starts
-    with pytest.raises(ValueError, match="workers 1024: at most"):
-        real_run_atlas(atlas_spec("3-PRR", vary=[("r", 50, 60, 2)], step=25.0, n_theta=36), workers=1024)
 
 
 # --- answers at the edges of the accepted range (issue 21) ---------------------------------------

@@ -322,8 +322,8 @@ def test_tex_to_mathml():
 
 
 def test_every_formula_of_the_notebooks_converts():
-    from prr3.article.site import _markdown
-    md = _markdown()
+    from prr3.article.markdown import markdown_parser
+    md = markdown_parser()
     n = 0
     for p in sorted(NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb")):
         for cell in nbformat.read(p, 4).cells:

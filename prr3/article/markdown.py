@@ -1,7 +1,7 @@
 """The article's Markdown: markdown-it with MathML, numbered display equations and cross-reference links.
 
-:func:`_markdown` is the parser (CommonMark, tables, ``$..$`` and ``$$..$$`` maths);
-:class:`_Renderer` renders a notebook's Markdown with its maths as MathML
+:func:`markdown_parser` is the parser (CommonMark, tables, ``$..$`` and ``$$..$$`` maths);
+:class:`Renderer` renders a notebook's Markdown with its maths as MathML
 (:func:`prr3.article.xref.math_html`), its display equations numbered (the numbers the first
 pass, :mod:`prr3.article.numbering`, put on their tokens) and the references in its text
 as links (:func:`prr3.article.xref.linkify`).
@@ -12,8 +12,10 @@ import html
 
 from .xref import Refs, linkify, math_html
 
+__all__ = ["markdown_parser", "Renderer"]
 
-def _markdown():
+
+def markdown_parser():
     from markdown_it import MarkdownIt
     from mdit_py_plugins.dollarmath import dollarmath_plugin
     md = MarkdownIt("commonmark", {"html": True}).enable("table")
@@ -22,11 +24,11 @@ def _markdown():
     return md
 
 
-class _Renderer:
+class Renderer:
     """markdown-it rendering with MathML, numbered equations and cross-reference links."""
 
     def __init__(self, refs: Refs):
-        self.md = _markdown()
+        self.md = markdown_parser()
         self.refs = refs
         r = self.md.renderer
         r.rules["math_inline"] = lambda tokens, idx, options, env: math_html(tokens[idx].content, False, refs)

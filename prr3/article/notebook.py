@@ -1,7 +1,7 @@
 """The executed notebooks as chapters: their titles, and their code cells and outputs as HTML.
 
 :func:`chapters` lists the notebooks ``NN_*.ipynb`` in order, each a :class:`Chapter`
-titled by its first ``#`` heading; :func:`_render_chapter` renders one notebook's cells
+titled by its first ``#`` heading; :func:`render_chapter` renders one notebook's cells
 (its Markdown through :mod:`prr3.article.markdown`; its code folded away under "Code",
 highlighted; its printed outputs, numbered figures and placed tables).
 """
@@ -14,10 +14,10 @@ from pathlib import Path
 
 from ..checkout import NOTEBOOK_DIR
 from ..nbclean import WIDGET_VIEW
-from .markdown import _Renderer
+from .markdown import Renderer
 from .xref import Refs, plain_text
 
-__all__ = ["Chapter", "chapters"]
+__all__ = ["Chapter", "chapters", "read_notebook", "render_chapter"]
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ class Chapter:
     title_text: str
 
 
-def _read(path):
+def read_notebook(path):
     import nbformat
     return nbformat.read(path, as_version=4)
 
@@ -64,10 +64,10 @@ def _title_tokens(md, nb):
 def chapters(notebook_dir=NOTEBOOK_DIR) -> list:
     """The chapters (:class:`Chapter`) of the notebooks ``NN_*.ipynb`` in ``notebook_dir``, in order."""
     refs = Refs()
-    rend = _Renderer(refs)
+    rend = Renderer(refs)
     out = []
     for p in _notebook_paths(notebook_dir):
-        nb = _read(p)
+        nb = read_notebook(p)
         number = int(p.name[:2])
         tok = _title_tokens(rend.md, nb)
         if tok is None:
@@ -93,7 +93,7 @@ def _highlight(code: str) -> str:
     return highlight(code, PythonLexer(), HtmlFormatter(nowrap=True))
 
 
-def _render_chapter(plan, rend, render_table) -> str:
+def render_chapter(plan, rend, render_table) -> str:
     ch = plan.chapter
     parts = [f'<section class="chapter" id="{ch.anchor}" data-notebook="{html.escape(ch.path.name)}">']
     title_done = False

@@ -16,7 +16,7 @@ from pathlib import Path
 from .mathml import split_tag_label
 from .notebook import Chapter
 
-__all__ = ["Figure"]
+__all__ = ["Figure", "Plan", "number_equations", "number_figures", "place_tables"]
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ def _slug(text: str) -> str:
 
 
 @dataclass
-class _Plan:
+class Plan:
     """First pass over one notebook: its figures, tables and equations, numbered."""
 
     chapter: Chapter
@@ -58,7 +58,7 @@ class _Plan:
     tables: dict = field(default_factory=dict)       # cell index -> [(label, anchor, stem)]
 
 
-def _number_equations(plan, tokens, refs):
+def number_equations(plan, tokens, refs):
     """Number the display equations of one Markdown cell: (chapter.k), or their \\tag; note \\label."""
     ch = plan.chapter
     for t in tokens:
@@ -77,7 +77,7 @@ def _number_equations(plan, tokens, refs):
         t.meta["prr3_eq"], t.meta["prr3_tex"] = (num, anchor), tex
 
 
-def _number_figures(plan, ci, cell, refs, rend, desc, figure_dir):
+def number_figures(plan, ci, cell, refs, rend, desc, figure_dir):
     """Number the PNG outputs of one code cell; the k-th is the k-th ``save_figure`` name of its code."""
     names = _SAVE.findall(cell.source)
     images = [oi for oi, o in enumerate(cell.get("outputs", [])) if "image/png" in o.get("data", {})]
@@ -102,7 +102,7 @@ def _number_figures(plan, ci, cell, refs, rend, desc, figure_dir):
         plan.images[ci, oi] = Figure(label, anchor, plan.chapter.number, stem, src, caption)
 
 
-def _place_tables(plans, stems, refs) -> dict:
+def place_tables(plans, stems, refs) -> dict:
     """Number the tables ``stems`` (tableN is Table N, others S1, ...) and place each in a chapter.
 
     A table goes after the first code cell whose printed output says it wrote

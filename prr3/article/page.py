@@ -1,9 +1,9 @@
 """The article's page: its front matter, bibliography, build note, style and HTML template.
 
-:func:`_front_matter` writes the title, the authors, what this reproduction adds, the
-table of contents and the replication summary; :func:`_bibliography` the cited works
-(:mod:`prr3.article.bibliography`); :func:`_build_note` the versions the page was built
-with; :func:`_page` puts them and the chapters into one HTML document with its inline CSS.
+:func:`front_matter` writes the title, the authors, what this reproduction adds, the
+table of contents and the replication summary; :func:`bibliography_html` the cited works
+(:mod:`prr3.article.bibliography`); :func:`build_note` the versions the page was built
+with; :func:`page_html` puts them and the chapters into one HTML document with its inline CSS.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ import sys
 from ..checkout import ROOT
 from .readme import readme_section
 
-__all__ = ["TITLE", "AUTHORS"]
+__all__ = ["TITLE", "AUTHORS", "front_matter", "bibliography_html", "build_note", "page_html"]
 
 TITLE = "The Isoconditioning Loci of Planar Three-DOF Parallel Manipulators"
 AUTHORS = (
@@ -44,7 +44,7 @@ ADDS = (
 )
 
 
-def _front_matter(rend, refs, chaps, rows, readme, extra_tables) -> str:
+def front_matter(rend, refs, chaps, rows, readme, extra_tables) -> str:
     authors = ", ".join(html.escape(n) for n, _ in AUTHORS)
     affil = "; ".join(dict.fromkeys(a for _, a in AUTHORS))
     intro = (
@@ -91,7 +91,7 @@ def _front_matter(rend, refs, chaps, rows, readme, extra_tables) -> str:
     return "\n".join(head + toc + summary)
 
 
-def _bibliography(refs) -> str:
+def bibliography_html(refs) -> str:
     from .bibliography import reference
     items = [f'<li id="ref-{k}">{reference(k).html()}</li>' for k in refs.cited]
     return '<section id="references"><h2>References</h2><ol class="references">' + "".join(items) + "</ol></section>"
@@ -125,7 +125,7 @@ def _build_info() -> list:
     return rows
 
 
-def _build_note() -> str:
+def build_note() -> str:
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in _build_info())
     return ('<section id="build-note"><h2>Build note</h2><p>This page was built by <code>python -m prr3 html</code> '
             "from the committed, executed notebooks (not re-executed), with:</p>"
@@ -183,7 +183,7 @@ ol.references li { margin-bottom: .4rem; }
 """
 
 
-def _page(front, chapters_html, biblio, note) -> str:
+def page_html(front, chapters_html, biblio, note) -> str:
     return "\n".join([
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',

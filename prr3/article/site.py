@@ -47,10 +47,10 @@ from .. import checks
 from ..checkout import FIGURE_DIR, NOTEBOOK_DIR, ROOT
 from ..files import atomic_path, locked_dir, sweep_temporaries, write_text_atomic
 from .htmltable import table_html, table_note
-from .markdown import _markdown, _Renderer  # noqa: F401  (_markdown: the tests import it from here)
-from .notebook import Chapter, _read, _render_chapter, chapters
-from .numbering import Figure, _number_equations, _number_figures, _place_tables, _Plan
-from .page import AUTHORS, TITLE, _bibliography, _build_note, _front_matter, _page
+from .markdown import Renderer
+from .notebook import Chapter, read_notebook, render_chapter, chapters
+from .numbering import Figure, number_equations, number_figures, place_tables, Plan
+from .page import AUTHORS, TITLE, bibliography_html, build_note, front_matter, page_html
 from .readme import figure_descriptions, readme_figure_table
 from .xref import Refs
 
@@ -120,21 +120,21 @@ def _build(out: Path, chaps, figure_dir: Path, readme) -> Article:
     rows = readme_figure_table(readme)
     desc = figure_descriptions(rows)
     refs = Refs()
-    rend = _Renderer(refs)
+    rend = Renderer(refs)
 
     # ---- pass 1: number figures, tables and equations, in reading order
     plans = []
     for ch in chaps:
         refs.chapters[ch.number] = ch.anchor
-        plan = _Plan(ch, _read(ch.path))
+        plan = Plan(ch, read_notebook(ch.path))
         for ci, cell in enumerate(plan.nb.cells):
             if cell.cell_type == "markdown":
                 plan.md_tokens[ci] = rend.parse(cell.source)
-                _number_equations(plan, plan.md_tokens[ci], refs)
+                number_equations(plan, plan.md_tokens[ci], refs)
             elif cell.cell_type == "code":
-                _number_figures(plan, ci, cell, refs, rend, desc, figure_dir)
+                number_figures(plan, ci, cell, refs, rend, desc, figure_dir)
         plans.append(plan)
-    tables = _place_tables(plans, sorted(p.stem for p in figure_dir.glob("table*.csv")), refs)
+    tables = place_tables(plans, sorted(p.stem for p in figure_dir.glob("table*.csv")), refs)
 
     def render_table(stem):
         label = tables[stem]
@@ -146,8 +146,8 @@ def _build(out: Path, chaps, figure_dir: Path, readme) -> Article:
 
     # ---- pass 2: render (the front matter first: citations are numbered as they appear)
     placed = {stem for plan in plans for stems in plan.tables.values() for stem in stems}
-    front = _front_matter(rend, refs, chaps, rows, readme, [render_table(s) for s in tables if s not in placed])
-    body = [_render_chapter(plan, rend, render_table) for plan in plans]
+    front = front_matter(rend, refs, chaps, rows, readme, [render_table(s) for s in tables if s not in placed])
+    body = [render_chapter(plan, rend, render_table) for plan in plans]
     (out / "figures").mkdir(parents=True, exist_ok=True)
     for plan in plans:
         for (ci, oi), fig in plan.images.items():
@@ -157,7 +157,7 @@ def _build(out: Path, chaps, figure_dir: Path, readme) -> Article:
             else:
                 with atomic_path(out / fig.src) as tmp:
                     shutil.copyfile(figure_dir / f"{fig.stem}.png", tmp)
-    write_text_atomic(out / "index.html", _page(front, "\n".join(body), _bibliography(refs), _build_note()))
+    write_text_atomic(out / "index.html", page_html(front, "\n".join(body), bibliography_html(refs), build_note()))
     figs = tuple(f for plan in plans for f in plan.images.values())
     return Article(out / "index.html", tuple(chaps), figs, dict(refs.tables), dict(refs.equations),
                    tuple(refs.cited), tuple(refs.warnings))
