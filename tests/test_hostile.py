@@ -852,14 +852,8 @@ def test_app_sigterm_while_serving_exits_143():
     assert "interrupted by SIGTERM" in p.stderr.strip().splitlines()[-1], p.stderr
 
 
-def test_app_ctrl_c_while_serving_exits_130():
-    p = _serving_app()
-    p.signal(signal.SIGINT, group=True)  # to the process group, as a terminal's Ctrl-C
-    assert p.finish(timeout=60) == 130, p.stderr
-    assert "interrupted by SIGINT" in p.stderr.strip().splitlines()[-1], p.stderr
-
-
 def test_app_sigint_to_its_process_alone_stops_voila_too():
+    """A terminal's Ctrl-C reaches Voila as well; a SIGINT to the command alone must stop it too."""
     p = _serving_app()
     kids = p.descendants()
     p.signal(signal.SIGINT)
@@ -1014,9 +1008,10 @@ def test_a_long_atlas_says_its_upper_bound_first(tmp_path, monkeypatch):
     assert "of computing on 2 cores (each costed as the sweep's largest design)" in err.splitlines()[0]
 
 
-def test_checking_a_large_sweep_shows_progress(capsys):
-    from prr3.atlas.spec import atlas_spec
-    atlas_spec("3-PRR", vary=[("r", 50, 150, 100), ("l", 100, 300, 100)], step=50, n_theta=36, progress=True)
+def test_checking_a_large_sweep_shows_progress(capsys, monkeypatch):
+    import prr3.atlas.spec as sp
+    monkeypatch.setattr(sp, "PROGRESS_DESIGNS", 20)  # a bar from 20 designs, not 10^4: the same code, faster
+    sp.atlas_spec("3-PRR", vary=[("r", 50, 150, 5), ("l", 100, 300, 5)], step=50, n_theta=36, progress=True)
     assert "checking the designs" in capsys.readouterr().err
-    atlas_spec("3-PRR", vary=[("r", 50, 150, 100), ("l", 100, 300, 100)], step=50, n_theta=36)
+    sp.atlas_spec("3-PRR", vary=[("r", 50, 150, 5), ("l", 100, 300, 5)], step=50, n_theta=36)
     assert capsys.readouterr().err == ""

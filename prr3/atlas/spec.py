@@ -35,6 +35,8 @@ __all__ = ["VALUES", "MAX_DESIGNS", "Axis", "AtlasSpec", "atlas_spec", "atlas_co
 VALUES = ("A_bar", "B", "K_bar", "area")
 #: Largest number of designs in one atlas.
 MAX_DESIGNS = 1_000_000
+#: A sweep of this many designs or more shows a progress bar while they are checked (with ``progress``).
+PROGRESS_DESIGNS = 10_000
 
 
 def option_name(name: str) -> str:
@@ -229,7 +231,7 @@ def atlas_spec(arch: str = "3-PRR", vary=(), fixed=None, modes=None, step: float
     atlas_cost(spec, modes, step, n_theta)  # bounded before the designs are checked one by one
     checked = None
     designs = range(n_designs)
-    if progress and n_designs >= 10_000:
+    if progress and n_designs >= PROGRESS_DESIGNS:
         from tqdm import tqdm
         designs = tqdm(designs, unit="design", desc="checking the designs", file=sys.stderr, leave=False)
     for i in designs:
