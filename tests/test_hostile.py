@@ -745,12 +745,12 @@ def test_reproduce_parameter_values_as_typed(tmp_path):
     one_line_error(*cli("reproduce", "--only", "01", " "), "--only: an empty name matches every notebook")
 
 
-def test_index_json_still_prints_its_estimate_on_stderr():
-    p = Proc("index", "--step", 1, "--n-theta", 20000, "--modes", 1, "--json")  # minutes of work
-    p.wait_for(lambda: "rough estimate" in p.stderr, what="the estimate")
-    p.signal(signal.SIGINT)
-    assert p.finish(timeout=20) == 130
-    assert p.stderr.startswith("index: ") and p.out == "", (p.stderr, p.out)
+def test_index_json_still_prints_its_estimate_on_stderr(monkeypatch):
+    import json
+    monkeypatch.setattr(checks, "RATE", {"exact": 1.0, "grid": 1.0})  # so that a small grid "takes" hours
+    rc, out, err = cli("index", "--step", "25", "--n-theta", "36", "--modes", "1", "--json")
+    assert rc == 0 and err.startswith("index: ") and "rough estimate" in err, err
+    assert set(json.loads(out)["modes"]) == {"1"}  # stdout is the JSON alone
 
 
 # --- 11. figure drift is visible, and the tests write nowhere in the checkout -------------------------
