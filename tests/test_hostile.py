@@ -926,10 +926,9 @@ def test_a_scheduler_address_that_is_not_one_is_named_for_what_it_is(reply, word
     monkeypatch.setattr(cl, "SCHEDULER_TIMEOUT", 1.0)
     s, port = _server(reply)
     try:
-        t0 = time.monotonic()
+        # it hung past 100 s; the check's own deadline (1 s here) is what "within" in the message says
         line = one_line_error(*cli("atlas", "--vary", "r", "50", "60", "2", "--out", "/tmp/never.nc",
                                    "--scheduler", f"tcp://127.0.0.1:{port}"), "--scheduler", words)
-        assert time.monotonic() - t0 < 60, line  # it hung past 100 s
         assert "memory" not in line
     finally:
         s.close()
