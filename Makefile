@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv test reproduce bench html pdf app lab clean
+.PHONY: venv compile test reproduce bench html pdf app lab clean
 
 # (re)create the virtual environment when it is missing or older than requirements.txt
 $(STAMP): requirements.txt pyproject.toml
@@ -13,9 +13,16 @@ $(STAMP): requirements.txt pyproject.toml
 	@# make this checkout importable from the venv (and its Jupyter kernel) without a build step
 	$(PY) -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'prr3-checkout.pth').write_text(str(pathlib.Path.cwd()) + '\\n')"
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
+	@# numba's kernels compiled once here, so that no command's first call compiles them
+	$(PY) -m prr3 compile
 	@touch $(STAMP)
 
 venv: $(STAMP)
+
+# the kernels of every architecture into numba's on-disk cache (the venv step does it once; again
+# after editing the kernels' sources, or let the first command compile what it needs)
+compile: $(STAMP)
+	$(PY) -m prr3 compile
 
 test: $(STAMP)
 	$(PY) -m pytest -q --nbval tests notebooks

@@ -1,4 +1,4 @@
-"""Start-up of fresh processes: ``import prr3``, ``prr3 --help``, one ``pose``.
+"""Start-up of fresh processes: ``import prr3``, ``prr3 --help``, one ``pose``, a batch of 1000.
 
     python benchmarks/startup.py [--runs 7] [--json FILE]
 
@@ -15,6 +15,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -23,6 +24,9 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from loci import cpu_model  # noqa: E402
 
+#: the batch's input, written by :func:`_poses_file` (outside the checkout)
+POSES = Path(tempfile.gettempdir()) / "prr3-startup-poses-1000.csv"
+
 COMMANDS = {
     "import prr3": [sys.executable, "-c", "import prr3"],
     "prr3 --help": [sys.executable, "-m", "prr3", "--help"],
@@ -30,7 +34,18 @@ COMMANDS = {
                                 "--mode", "1", "--json"],
     "prr3 pose (best over theta)": [sys.executable, "-m", "prr3", "pose", "--x", "10", "--y", "20", "--mode", "1",
                                     "--json"],
+    "prr3 pose --csv (1000 rows)": [sys.executable, "-m", "prr3", "pose", "--csv", str(POSES), "--mode", "1"],
 }
+
+
+def _poses_file(n: int = 1000) -> None:
+    """1000 rows within the paper design's workspace, every other one with theta (deterministic)."""
+    import numpy as np
+    rng = np.random.default_rng(0)
+    xy = rng.uniform(-150, 150, (n, 2))
+    th = rng.uniform(-np.pi, np.pi, n)
+    rows = [f"{x!r},{y!r}," + (repr(t) if k % 2 else "") for k, ((x, y), t) in enumerate(zip(xy.tolist(), th.tolist()))]
+    POSES.write_text("x,y,theta\n" + "\n".join(rows) + "\n")
 
 
 def main(argv=None) -> int:
@@ -38,6 +53,7 @@ def main(argv=None) -> int:
     p.add_argument("--runs", type=int, default=7, help="timed runs per command (default 7)")
     p.add_argument("--json", default=None, help="also write the results here")
     a = p.parse_args(argv)
+    _poses_file()
     load0 = os.getloadavg()[0]
     res = {}
     for name, cmd in COMMANDS.items():

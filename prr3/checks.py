@@ -305,6 +305,30 @@ def check_path_cost(name: str, rows: int, n_modes: int) -> GridCost:
     return check_grid_cost(f"{name}: a path of {rows} poses", cost)
 
 
+#: the pose command's batch (``pose --csv``): at most this many rows; rows with theta given are
+#: evaluated at about PATH_RATE a second, rows without it cost a best over theta (RATE)
+POSE_ROWS_MAX = 10_000_000
+
+
+def pose_batch_cost(n_fixed: int, n_best: int, n_theta: int, method: str = "exact") -> GridCost:
+    """Estimated memory and time of ``pose --csv``: ``n_fixed`` rows with theta, ``n_best`` without."""
+    n_fixed, n_best = int(n_fixed), int(n_best)
+    best = grid_cost(n_best, n_theta, 1, method)
+    return GridCost(n_fixed + n_best, n_fixed + best.poses, BYTES_BASE + 32 * (n_fixed + n_best) + PATH_PIECE_BYTES,
+                    n_fixed / PATH_RATE + best.seconds)
+
+
+def check_pose_batch_cost(name: str, n_fixed: int, n_best: int, n_theta: int, method: str = "exact") -> GridCost:
+    """Refuse a batch of poses above :data:`POSE_ROWS_MAX` rows, :data:`ATLAS_SECONDS_MAX` or the memory
+    budget (ValueError, one line with the estimate)."""
+    cost = pose_batch_cost(n_fixed, n_best, n_theta, method)
+    if cost.positions > POSE_ROWS_MAX or cost.seconds > ATLAS_SECONDS_MAX:
+        raise ValueError(f"{name}: {cost.positions} poses ({n_best} of them best over {n_theta} theta samples) "
+                         f"would need {cost.describe('poses')}; at most {POSE_ROWS_MAX:.0e} poses and "
+                         f"{duration(ATLAS_SECONDS_MAX)}")
+    return check_grid_cost(f"{name}: {cost.positions} poses", cost)
+
+
 #: the longest atlas accepted: an upper bound of its computing time on 2 cores, seconds (a week)
 ATLAS_SECONDS_MAX = 7 * 86400
 

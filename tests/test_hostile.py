@@ -1014,3 +1014,53 @@ def test_checking_a_large_sweep_shows_progress(capsys, monkeypatch):
     assert "checking the designs" in capsys.readouterr().err
     sp.atlas_spec("3-PRR", vary=[("r", 50, 150, 5), ("l", 100, 300, 5)], step=50, n_theta=36)
     assert capsys.readouterr().err == ""
+
+
+# --- Ctrl-C to an atlas's process group: what the dying workers print is dropped ----------------
+
+_FILTER_SCRIPT = r"""
+import subprocess, sys, time
+from prr3.atlas.childstderr import worker_stderr_filtered
+child = ("import signal, sys, time\n"
+         "sys.stderr.write('child says hello\\n'); sys.stderr.flush()\n"
+         "try:\n    time.sleep(60)\n"
+         "except KeyboardInterrupt:\n"
+         "    sys.stderr.write('Traceback (most recent call last):\\n  a dying worker\\n'); sys.stderr.flush()\n")
+with worker_stderr_filtered():
+    kids = [subprocess.Popen([sys.executable, "-c", child]) for _ in range(2)]
+    print("own line, not delayed", file=sys.stderr, flush=True)
+    try:
+        time.sleep(60)
+    finally:
+        for k in kids:
+            k.wait(10)
+"""
+
+
+def test_worker_stderr_is_forwarded_and_dropped_after_ctrl_c():
+    """Children's stderr reaches the terminal while they run, and not once the group got SIGINT
+    (without the filter the two children's tracebacks follow the parent's own line)."""
+    p = subprocess.Popen([sys.executable, "-c", _FILTER_SCRIPT], cwd=ROOT, env=_env(), stderr=subprocess.PIPE,
+                         start_new_session=True, text=True)
+    err = []
+    t = threading.Thread(target=lambda: err.append(p.stderr.read()), daemon=True)
+    t.start()
+    time.sleep(4.0)  # both children have spoken, and their lines have been forwarded
+    os.killpg(p.pid, signal.SIGINT)
+    p.wait(30)
+    t.join(10)
+    text = err[0]
+    assert text.count("child says hello") == 2, text
+    assert "own line, not delayed" in text
+    assert "a dying worker" not in text, text
+
+
+def test_atlas_ctrl_c_while_its_workers_start_is_one_line(tmp_path):
+    """The worst moment: the workers are being spawned (their failed start logs tracebacks)."""
+    p = Proc("atlas", "--vary", "r", "80", "120", "4", "--step", "20", "--out", tmp_path / "a.nc", "--no-cache",
+             "--workers", "2")
+    p.wait_for(lambda: len(p.descendants()) >= 2, what="the worker processes")
+    time.sleep(0.3)
+    p.signal(signal.SIGINT, group=True)
+    assert p.finish(timeout=60) == 130
+    one_line_error(130, "", p.stderr, "interrupted", status=130)

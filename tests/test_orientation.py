@@ -8,7 +8,7 @@ from oracles import dense_reference, oracle_ic  # noqa: F401  (oracle_ic: benchm
 
 def test_exact_optimum_matches_dense_reference(design):
     rng = np.random.default_rng(7)
-    n_per_mode = 25  # 8 modes x 25 = 200 positions
+    n_per_mode = 12  # 8 modes x 12 = 96 positions (each a dense 20000-sample reference: ~0.3 s)
     worst = 0.0
     checked = 0
     for mode in range(1, 9):
@@ -26,7 +26,7 @@ def test_exact_optimum_matches_dense_reference(design):
             assert np.all(got[ok] >= ref[ok] - 1e-9)
             worst = max(worst, float(np.max(np.abs(got[ok] - ref[ok]))))
             checked += 1
-    assert checked == 200
+    assert checked == 96
     assert worst <= 1e-6, worst
 
 

@@ -17,7 +17,7 @@ import asyncio
 import logging
 import os
 import socket
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 
 __all__ = ["cores", "numba_threads_for", "check_scheduler", "dask_client", "SCHEDULER_TIMEOUT"]
 
@@ -124,7 +124,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None, proces
     import dask
     # the compiled kernels hold the GIL for a whole chunk: on a busy machine that can exceed the
     # 3 s after which the event loop logs "unresponsive" on stderr, which is expected here
-    with dask.config.set({"distributed.admin.tick.limit": "1h"}):
+    from .childstderr import worker_stderr_filtered
+    quiet = worker_stderr_filtered() if processes else nullcontext()  # Ctrl-C: no worker tracebacks
+    with quiet, dask.config.set({"distributed.admin.tick.limit": "1h"}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None,
                                silence_logs=logging.ERROR, **where,
                                scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})

@@ -4,53 +4,57 @@ from __future__ import annotations
 import sys
 
 from .. import checks
-from ..errors import to_json
-from .registry import _fmt, _n_theta, _num, add_design, arg, command, design
+from ..errors import PROG, UsageError, to_json
+from .registry import _fmt, _n_theta, add_design, arg, command, design
 
 __all__ = []  # nothing but the commands, reached through prr3.cli.COMMANDS
 
 
 def _pose_arguments(q):
-    q.add_argument("--x", type=arg(checks.coordinate, "x"), required=True,
-                   help=f"x of P, mm (|x| <= {checks.COORDINATE_MAX:g})")
-    q.add_argument("--y", type=arg(checks.coordinate, "y"), required=True,
-                   help=f"y of P, mm (|y| <= {checks.COORDINATE_MAX:g})")
+    q.description = ("Kinematics and conditioning at one pose (with --theta), or the best 1/kappa over every "
+                     "reachable theta (without it).  With --csv FILE (or --csv - for standard input), every row "
+                     "of a CSV file with a header naming x, y and, optionally, theta and mode: one JSON line per "
+                     "row, in order, each the object that --json prints for that row alone (an empty theta cell: "
+                     "the best over theta; no mode column or an empty cell: --mode).")
+    q.add_argument("--x", type=arg(checks.coordinate, "x"), default=None,
+                   help=f"x of P, mm (|x| <= {checks.COORDINATE_MAX:g}); required without --csv")
+    q.add_argument("--y", type=arg(checks.coordinate, "y"), default=None,
+                   help=f"y of P, mm (|y| <= {checks.COORDINATE_MAX:g}); required without --csv")
     q.add_argument("--theta", type=arg(checks.angle, "theta"), default=None,
                    help="orientation, rad (any finite number, reduced exactly to (-pi, pi]); "
                         "omit it for the best 1/kappa over every reachable theta")
-    q.add_argument("--mode", type=arg(checks.integer, "mode", 1, 8), required=True,
-                   help="working mode 1..8 (3-RPR: 1)")
+    q.add_argument("--mode", type=arg(checks.integer, "mode", 1, 8), default=None,
+                   help="working mode 1..8 (3-RPR: 1); required unless every row of --csv names its mode")
+    q.add_argument("--csv", default=None, metavar="FILE",
+                   help=f"a batch of poses: CSV with header x,y[,theta][,mode] (- reads standard input; at most "
+                        f"{checks.POSE_ROWS_MAX:.0e} rows); prints one JSON line per row")
     _n_theta(q, help="coarse theta samples of the exact optimum (default 360)")
     q.add_argument("--method", choices=("exact", "grid"), default="exact",
                    help="exact optimum (default) or plain theta sampling")
     add_design(q)
-    q.add_argument("--json", action="store_true", help="print one JSON object")
+    q.add_argument("--json", action="store_true", help="print one JSON object (implied by --csv)")
 
 
 @command("pose", "kinematics and conditioning at one pose, or the best over theta", _pose_arguments)
 def _cmd_pose(a):
-    from ..motion.jacobians import inverse_conditions, jacobians
-    from ..analysis.orientation import MATRICES, best_over_theta
+    from ..analysis.poses import pose_records
+    from ..analysis.orientation import MATRICES
     d = design(a)
     arch = d.architecture
+    if a.csv is not None:
+        return _pose_batch(a, d)
+    missing = [o for o, v in (("--x", a.x), ("--y", a.y), ("--mode", a.mode)) if v is None]
+    if missing:
+        raise UsageError(f"{PROG} pose: the following arguments are required: {', '.join(missing)} "
+                         "(or --csv FILE for a batch of poses)")
     arch.check_mode(a.mode)
-    joint = arch.joint != "q"  # "rho" is reported for the prismatic-actuated architectures
-    if a.theta is not None:
-        J = jacobians(d, a.x, a.y, a.theta, a.mode)
-        ok = bool(J.ik.reachable)
-        out = {"arch": arch.name, "reachable": ok}
-        if ok:
-            c = inverse_conditions(d, a.x, a.y, a.theta, a.mode)
-            q = [_num(v) for v in J.ik.q]
-            out.update({"q": q, "m": [_num(v) for v in J.ik.m], "det_A": _num(J.det_A),
-                        "inverse_condition": {k: _num(getattr(c, k)) for k in MATRICES}})
-        else:
-            out.update({"q": None, "m": None, "det_A": None, "inverse_condition": None})
-        if joint:
-            out["rho"] = out["q"]
-        if a.json:
-            print(to_json(out))
-        elif not ok:
+    theta = float("nan") if a.theta is None else a.theta
+    out = next(pose_records(d, a.x, a.y, theta, a.mode, n_theta=a.n_theta, method=a.method))
+    ok = out["reachable"]
+    if a.json:
+        print(to_json(out))
+    elif a.theta is not None:
+        if not ok:
             print(f"pose (x={a.x:g} mm, y={a.y:g} mm, theta={a.theta:g} rad) is not reachable by the "
                   f"{arch.name}: {arch.unreachable}")
         else:
@@ -60,17 +64,6 @@ def _cmd_pose(a):
             print(f"det A       {_fmt(out['det_A'], '.6e')}")
             for k in MATRICES:
                 print(f"1/kappa({k}) {_fmt(out['inverse_condition'][k], '.6f')}")
-        return 0
-    o = best_over_theta(d, a.x, a.y, modes=(a.mode,), n_theta=a.n_theta, method=a.method)
-    ok = bool(o.reachable)
-    if ok:
-        out = {"arch": arch.name, "reachable": True,
-               "inverse_condition": {k: _num(o.value(k, a.mode)) for k in MATRICES},
-               "theta": {k: _num(o.argbest(k, a.mode)) for k in MATRICES}}
-    else:
-        out = {"arch": arch.name, "reachable": False, "inverse_condition": None, "theta": None}
-    if a.json:
-        print(to_json(out))
     elif not ok:
         print(f"position (x={a.x:g} mm, y={a.y:g} mm) is not reachable by the {arch.name} with any orientation")
     else:
@@ -78,6 +71,28 @@ def _cmd_pose(a):
         for k in MATRICES:
             print(f"1/kappa({k}) {_fmt(out['inverse_condition'][k], '.6f')} at theta = "
                   f"{_fmt(out['theta'][k], '+.6f')} rad")
+    return 0
+
+
+def _pose_batch(a, d):
+    """``pose --csv``: every row checked before the first is computed, then one JSON line a row."""
+    from ..analysis.poses import pose_records
+    import numpy as np
+
+    from ..motion.posefile import read_pose_csv
+    given = [o for o, v in (("--x", a.x), ("--y", a.y), ("--theta", a.theta)) if v is not None]
+    if given:
+        raise UsageError(f"{PROG} pose: --csv takes the poses from the file; {', '.join(given)} cannot be given "
+                         "with it")
+    if a.csv != "-":
+        checks.path_file("--csv", a.csv)  # its size, before a byte is read
+    rows = read_pose_csv(a.csv, d.architecture, mode=a.mode)
+    n_best = int(np.count_nonzero(np.isnan(rows.theta)))
+    cost = checks.check_pose_batch_cost("--csv", rows.size - n_best, n_best, a.n_theta, a.method)
+    if cost.seconds > 20:  # on stderr: standard output carries only the JSON lines
+        print(f"pose: {cost.describe('poses')} (a rough estimate)", file=sys.stderr)
+    for rec in pose_records(d, rows.x, rows.y, rows.theta, rows.mode, n_theta=a.n_theta, method=a.method):
+        print(to_json(rec))
     return 0
 
 

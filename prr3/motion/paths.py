@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import csv
 import math
-from array import array
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,6 +40,7 @@ import numpy as np
 
 from .jacobians import inverse_conditions, jacobians
 from ..arch import architecture_of
+from .csvrows import read_columns
 
 __all__ = ["PathStudy", "path_study", "path_report", "read_path_csv", "SINGULAR_TOL", "CHUNK"]
 
@@ -259,46 +259,10 @@ def read_path_csv(path) -> np.ndarray:
     name = str(path)
     try:
         with open(path, encoding="utf-8-sig", newline="") as f:
-            return _read_rows(name, csv.reader(f))
+            return read_columns(name, csv.reader(f), ("x", "y", "theta"), min_rows=2, expected="x,y,theta",
+                                what="poses",
+                                too_few="a path needs at least 2 rows of x,y,theta")
     except OSError as e:
         raise ValueError(f"{name}: cannot read the path file ({e.strerror or e})") from None
     except UnicodeDecodeError:
         raise ValueError(f"{name}: not a UTF-8 text file") from None
-
-
-def _read_rows(name: str, reader) -> np.ndarray:
-    # row by row into a flat array of doubles: 24 bytes a pose, not a Python list of lists
-    header = None
-    line = 0
-    for row in reader:
-        line = reader.line_num
-        if any(cell.strip() for cell in row):
-            header = row
-            break
-    if header is None:
-        raise ValueError(f"{name}: empty file; expected a header line x,y,theta and at least 2 rows")
-    cols = [h.strip().lower() for h in header]
-    missing = [c for c in ("x", "y", "theta") if c not in cols]
-    if missing:
-        raise ValueError(f"{name}, line {line}: the header must name the columns x, y, theta; "
-                         f"missing {', '.join(missing)} (got {','.join(h.strip() for h in header)})")
-    where = [cols.index(c) for c in ("x", "y", "theta")]
-    out = array("d")
-    for row in reader:
-        if not any(cell.strip() for cell in row):
-            continue
-        line = reader.line_num
-        if len(row) <= max(where):
-            raise ValueError(f"{name}, line {line}: expected {len(cols)} values (x, y, theta), got {len(row)}")
-        for cname, k in zip(("x", "y", "theta"), where):
-            cell = row[k].strip()
-            try:
-                v = float(cell)
-            except ValueError:
-                raise ValueError(f"{name}, line {line}: {cname} must be a number, got {cell!r}") from None
-            if not math.isfinite(v):
-                raise ValueError(f"{name}, line {line}: {cname} must be finite, got {cell!r}")
-            out.append(v)
-    if len(out) < 6:
-        raise ValueError(f"{name}, line {line}: a path needs at least 2 rows of x,y,theta, got {len(out) // 3}")
-    return np.frombuffer(out, dtype=np.float64).reshape(-1, 3).copy()
