@@ -63,6 +63,10 @@ _API = {
     "analysis.loci": ("PositionGrid", "position_grid", "Loci", "compute_loci", "global_index",),
     "analysis.symmetry": (
         "Symmetry", "SYMMETRIES", "apply_symmetry", "mode_of_signs", "symmetry_between",
+        "ModeSymmetry", "find_symmetries", "induced_mode_map", "mode_classes",
+    ),
+    "analysis.characteristic": (
+        "CharacteristicLength", "find_characteristic_length", "isotropy_residual", "kappa_K_bar",
     ),
     "analysis.table1": ("PAPER_TABLE1", "Table1", "table1",),
     "motion.assembly": (

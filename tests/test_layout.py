@@ -44,6 +44,8 @@ inverse_conditions inverse_kinematics is_parallel_singular is_serial_singular is
 isotropy_search jacobians leg_axes_meeting_point mode_of_signs mode_signs orientation_margin
 parallel_singularity_curves path_report path_study position_grid reachable_theta_arcs read_path_csv
 solve_assembly symmetry_between table1 workspace_boundary workspace_margin
+ModeSymmetry find_symmetries induced_mode_map mode_classes
+CharacteristicLength find_characteristic_length isotropy_residual kappa_K_bar
 """.split())
 
 

@@ -1,4 +1,4 @@
-"""The command line: ``python -m prr3 {pose,loci,index,fk,path,table1,reproduce,html,atlas,pdf,app,compile} ...``.
+"""The command line: ``python -m prr3 {pose,loci,index,fk,path,table1,isotropy,reproduce,html,atlas,pdf,app,compile} ...``.
 
 A registry of subcommands (:mod:`.registry`: :func:`command`, the shared options, :func:`main`)
 and one module per family of them (``pose``, ``loci``, ``reproduce``, ``article``, ``atlas``, ``kernels``),

@@ -1,4 +1,4 @@
-"""The grid commands: ``loci`` (isoconditioning loci to an .npz file), ``index`` and ``table1``."""
+"""The design studies: ``loci`` (isoconditioning loci to an .npz file), ``index``, ``table1`` and ``isotropy``."""
 from __future__ import annotations
 
 import math
@@ -6,6 +6,7 @@ import sys
 
 from .. import checks
 from ..errors import interruptible, to_json
+from ..errors import PROG, UsageError
 from .registry import _n_theta, add_design, arg, command, design
 
 __all__ = ["LOCI_BLOCK_SECONDS", "compute_loci_interruptibly", "table1_cost"]
@@ -176,4 +177,47 @@ def _cmd_table1(a):
         print(t.markdown(), end="")
         if any(v != v for row in t.rows for v in row[3:]):
             print("(nan: no position of that grid is reachable in this design)")
+    return 0
+
+
+def _isotropy_arguments(q):
+    q.description = ("The characteristic length L of a design in a working mode: the largest L for which some pose "
+                     "makes K_bar isotropic (kappa(K_bar) = 1, the paper's definition), or, where no L gives an "
+                     "isotropic pose, the L minimising the smallest kappa(K_bar) over the workspace (searched "
+                     "within 0.1 to 10 times sqrt(2) r); with the pose where it is attained.  "
+                     "JSON: {\"arch\", \"mode\", \"L\", \"kappa_min\", \"isotropic\", \"definition\": "
+                     "\"isotropic\" | \"min-kappa\", \"pose\": {\"x\", \"y\", \"theta\"}} (mm, rad).")
+    q.add_argument("--mode", type=arg(checks.integer, "mode", 1, 8), required=True,
+                   help="working mode 1..8 (3-RPR: 1)")
+    q.add_argument("--n-theta", type=arg(checks.integer, "n-theta", 8, 3600), default=180,
+                   help="orientations searched on [-pi, pi), 8..3600 (default 180)")
+    q.add_argument("--json", action="store_true", help="print one JSON object")
+    add_design(q)
+
+
+@command("isotropy", "the characteristic length of a design in a working mode, and its isotropic pose",
+         _isotropy_arguments)
+def _cmd_isotropy(a):
+    from ..analysis.characteristic import find_characteristic_length
+    if getattr(a, "design_L", None) is not None:
+        raise UsageError(f"{PROG} isotropy: --L cannot be given: the command computes the characteristic length")
+    d = design(a)
+    d.architecture.check_mode(a.mode)
+    c = interruptible(find_characteristic_length, d, a.mode, n_theta=a.n_theta)
+    if c.at_bound:
+        print(f"isotropy: no isotropic pose, and the smallest kappa(K_bar) keeps falling to the search's "
+              f"bound L = {c.L:g} mm (the min-kappa definition has no minimum inside it)", file=sys.stderr)
+    if a.json:
+        print(to_json(c.as_dict()))
+        return 0
+    x, y, t = c.pose
+    print(f"{c.arch}, mode {c.mode}: characteristic length L = {c.L:.6f} mm ({c.definition} definition)")
+    if c.isotropic:
+        lo, hi = c.L_range
+        print(f"isotropic pose (kappa(K_bar) = {c.kappa_min:.12f}) at x = {x:.6f} mm, y = {y:.6f} mm, "
+              f"theta = {t:+.6f} rad; isotropic poses found at {c.n_isotropic} of {c.n_theta} orientations, "
+              f"with L from {lo:.6f} to {hi:.6f} mm")
+    else:
+        print(f"no isotropic pose at any L (searched at {c.n_theta} orientations); the smallest kappa(K_bar) "
+              f"over the workspace is {c.kappa_min:.6f}, at x = {x:.6f} mm, y = {y:.6f} mm, theta = {t:+.6f} rad")
     return 0

@@ -140,7 +140,7 @@ def _fmt(v, spec):
 
 #: The order ``--help`` lists the commands in, whichever module registers them; a command
 #: not named here comes after these, in registration order.
-HELP_ORDER = ("pose", "loci", "index", "fk", "path", "table1", "reproduce", "html", "atlas", "pdf", "app", "compile")
+HELP_ORDER = ("pose", "loci", "index", "fk", "path", "table1", "isotropy", "reproduce", "html", "atlas", "pdf", "app", "compile")
 
 
 def _listed() -> list:
