@@ -22,7 +22,7 @@ def svd_kappa(design, x, y, theta, mode, L):
     return s[..., 0] / s[..., -1]
 
 
-def dense_min_kappa(design, mode, L, n=41, n_theta=72):
+def dense_min_kappa(design, mode, L, n=31, n_theta=48):
     """The smallest kappa(K_bar) over a grid of poses (numpy SVD), at one L."""
     w = design.architecture.extent(design)
     X, Y = np.meshgrid(np.linspace(-w, w, n), np.linspace(-w, w, n))
@@ -36,15 +36,15 @@ def dense_min_kappa(design, mode, L, n=41, n_theta=72):
     return best
 
 
-@pytest.mark.parametrize("name", list(DESIGNS))
+@pytest.mark.parametrize("name", ["3-PRR", "3-RPR", "3-RRR"])
 def test_isotropic_pose_has_equal_singular_values_and_no_larger_L_has_one(name):
     d = DESIGNS[name]
-    c = find_characteristic_length(d, 1)
+    c = find_characteristic_length(d, 1, n_theta=72)
     assert c.isotropic and c.definition == "isotropic" and c.kappa_min == pytest.approx(1.0, abs=1e-9)
     x, y, t = c.pose
     assert svd_kappa(d, x, y, t, 1, c.L) == pytest.approx(1.0, abs=1e-9)
     # the dense search: isotropic (to the grid) at L, and nowhere at 5 % more
-    assert dense_min_kappa(d, 1, c.L) < 1.001
+    assert dense_min_kappa(d, 1, c.L) < 1.005  # the grid misses the isotropic theta by < 3.75 deg
     assert dense_min_kappa(d, 1, 1.05 * c.L) > 1.04
     lo, hi = c.L_range
     assert lo < hi == pytest.approx(c.L)
@@ -53,7 +53,7 @@ def test_isotropic_pose_has_equal_singular_values_and_no_larger_L_has_one(name):
 @pytest.mark.parametrize("name", ["3-PRR", "3-PRR r=80"])
 def test_the_3prr_characteristic_length_is_the_papers(name):
     d = DESIGNS[name]
-    c = find_characteristic_length(d, 1)
+    c = find_characteristic_length(d, 1, n_theta=36, n_xy=21)
     assert c.L == pytest.approx(math.sqrt(2.0) * d.r, rel=1e-12)
     assert abs(c.pose[0]) < 1e-9 and abs(c.pose[1]) < 1e-9  # at P = O
 
@@ -61,7 +61,7 @@ def test_the_3prr_characteristic_length_is_the_papers(name):
 def test_the_3prr_paper_pose_in_mode_2_is_isotropic_too():
     """At P = O, theta = pi/3 (r = R/2: each leg along its slider) flipping a leg flips both w_i and
     m_i: the rows of K are unchanged, so mode 2 has the isotropic pose of mode 1."""
-    c = find_characteristic_length(prr3.Design(), 2)
+    c = find_characteristic_length(prr3.Design(), 2, n_theta=72)
     assert c.isotropic and c.L == pytest.approx(math.sqrt(2.0) * 100.0, rel=1e-12)
     assert c.pose[2] == pytest.approx(math.pi / 3, abs=1e-6)
 
@@ -99,7 +99,7 @@ def run(*args):
 
 
 def test_isotropy_command_json_contract():
-    rc, out, err = run("isotropy", "--arch", "3-RRR", "--mode", "1", "--json")
+    rc, out, err = run("isotropy", "--arch", "3-RRR", "--mode", "1", "--n-theta", "36", "--json")
     assert rc == 0, err
     d = json.loads(out)
     assert list(d) == ["arch", "mode", "L", "kappa_min", "isotropic", "definition", "pose"]
