@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .boundary import exact_margin
+from .boundary import exact_margin, margin_scale
 from .loci import Loci, PositionGrid
 from .orientation import MATRICES
 
@@ -40,8 +40,10 @@ def _dilate(mask):
 def reachable_positions(design, x, y, tol: float = 1e-9) -> np.ndarray:
     """Whether some orientation is reachable at positions (x, y), mm, exactly (vectorised):
     the closed-form workspace margin of :func:`prr3.analysis.boundary.exact_margin` is >= 0
-    (``tol`` relative to l)."""
-    return exact_margin(design, x, y) >= -tol * design.l
+    (``tol`` relative to the margin's scale, :func:`prr3.analysis.boundary.margin_scale`:
+    l for the 3-PRR, the square of the longest leg reach for the 3-RPR and the 3-RRR), any
+    architecture."""
+    return exact_margin(design, x, y) >= -tol * margin_scale(design)
 
 
 def cell_weights(design, grid: PositionGrid, reachable, sub: int = 8) -> np.ndarray:

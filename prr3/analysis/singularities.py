@@ -1,9 +1,15 @@
-"""Serial and parallel singularities (sections 2.2, 2.3).
+"""Serial and parallel singularities (sections 2.2, 2.3), for every architecture.
 
-* Serial: some m_i = 0 (eq. 4b): leg i is perpendicular to its slider; these
-  bound the Cartesian workspace and separate the working modes.
-* Parallel: det A = 0 (eq. 4a): the three leg axes B_i C_i meet in one point,
-  possibly at infinity (all three parallel).
+* Serial: some m_i = 0 (eq. 4b).  3-PRR: leg i is perpendicular to its slider; 3-RRR:
+  its two links are aligned.  These are the ends of the reachable theta arcs: they bound
+  the Cartesian workspace and separate the working modes.  The 3-RPR has none inside its
+  joint limits (m_i = rho_i >= rho_min > 0): its arcs end at joint limits.
+* Parallel: det A = 0 (eq. 4a): the three leg axes (the lines through C_i along w_i,
+  3-PRR and 3-RRR: B_i C_i, 3-RPR: A_i C_i) meet in one point, possibly at infinity.
+
+The reachability margins read each architecture's arc coefficients (its ``arc``
+function, compiled in :mod:`prr3.engine.legarcs`): leg i reaches iff
+``lo_i <= v_i <= hi_i``, v_i = h_i (3-PRR, mm) or |C_i - A_i|^2 (3-RPR, 3-RRR, mm^2).
 """
 from __future__ import annotations
 
@@ -13,26 +19,105 @@ from dataclasses import dataclass
 import contourpy
 import numpy as np
 
-from ..arch.design import PHI, Design
+from ..arch import architecture_of, geometry_tuple
+from ..arch.design import PHI
+from ..engine.kernels import kernels
 from ..motion.jacobians import jacobians
 from ..motion.kinematics import check_finite, check_mode, inverse_kinematics
 
 __all__ = [
-    "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point",
+    "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point", "serial_scale",
     "orientation_margin", "workspace_margin", "Curves", "workspace_boundary",
     "constant_orientation_boundary", "parallel_singularity_curves",
     "parallel_singularity_on_line", "first_restricted_position", "arc_start_pose",
 ]
 
+#: Per architecture: the length scale of |m_i| (None: no serial singularity inside the joint
+#: limits) and what the arc's sinusoid v_i is ("distance": a signed distance of C_i to a line,
+#: mm, unit gradient in P; "squared": |C_i - A_i|^2, mm^2).  An architecture missing here gets
+#: margins in its arc's own units, and :func:`serial_scale` raises ValueError for it.
+_ARCH_INFO = {
+    "3-PRR": (lambda d: d.l, "distance"),          # m_i = (c_i - b_i)^T alpha_i, |m_i| <= l, mm
+    "3-RPR": (None, "squared"),                    # m_i = rho_i >= rho_min > 0, mm
+    "3-RRR": (lambda d: d.l1 * d.l2, "squared"),   # m_i = l1 D_i sin beta_i, |m_i| <= l1 l2, mm^2
+}
+_BLOCK = 1 << 15  # points per call of the compiled arc table (bounds the scratch memory)
 
-def is_serial_singular(design: Design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarray:
-    """True where some |m_i| <= tol * l (a leg perpendicular to its slider). Shape S."""
-    J = jacobians(design, x, y, theta, mode)
-    return J.ik.reachable & np.any(np.abs(J.ik.m) <= tol * design.l, axis=-1)
+
+def _reach_kind(design) -> str:
+    return _ARCH_INFO.get(design.ARCH, (None, "raw"))[1]
 
 
-def is_parallel_singular(design: Design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarray:
-    """True where |det A_bar| <= tol * (product of its row norms) (Hadamard ratio). Shape S."""
+def _leg_arcs(design, x, y, r) -> np.ndarray:
+    """Arc coefficients (c0, amp, delta, lo, hi) of each leg taken at the points (x, y), mm:
+    x, y broadcast to S + (3,) (the point of leg i in [..., i]; S + (1,): one point for all
+    three legs); returns S + (3, 5)."""
+    arch = architecture_of(design)
+    x, y, _ = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.empty(3))
+    shape = x.shape[:-1]
+    xs = np.ascontiguousarray(x.reshape(-1, 3))
+    ys = np.ascontiguousarray(y.reshape(-1, 3))
+    out = np.empty(xs.shape + (5,))
+    run = kernels(arch).leg_arcs
+    geo = geometry_tuple(design)
+    for a in range(0, xs.shape[0], _BLOCK):
+        run(geo, PHI, xs[a:a + _BLOCK], ys[a:a + _BLOCK], float(r), out[a:a + _BLOCK])
+    return out.reshape(shape + (3, 5))
+
+
+def _slack(kind: str, v, lo, hi):
+    """Per-leg slack min(v - lo, hi - v), >= 0 iff lo <= v <= hi; for a squared distance
+    (kind "squared") the slack of the distance u = sqrt(v) itself, mm, with v's exact sign:
+    (v - lo) / (u + sqrt lo) = u - sqrt lo and (hi - v) / (sqrt hi + u) = sqrt hi - u."""
+    if kind != "squared":
+        return np.minimum(v - lo, hi - v)
+    u = np.sqrt(v)
+    a = u + np.sqrt(lo)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inner = np.where(a > 0, (v - lo) / a, v - lo)
+        outer = (hi - v) / (np.sqrt(hi) + u)
+    return np.minimum(inner, outer)
+
+
+def serial_scale(design):
+    """The length scale of |m_i| that :func:`is_serial_singular` compares with.
+
+    3-PRR: l, mm (m_i = (c_i - b_i)^T alpha_i, |m_i| <= l); 3-RRR: l1 l2, mm^2
+    (m_i = l1 D_i sin beta_i, |m_i| <= l1 l2, reached with the links perpendicular);
+    3-RPR: None (m_i = rho_i >= rho_min > 0: no serial singularity within the joint limits).
+
+    Raises
+    ------
+    ValueError
+        For an architecture whose scale of m_i is not known here.
+    """
+    architecture_of(design)
+    if design.ARCH not in _ARCH_INFO:
+        raise ValueError(f"no serial-singularity scale of m_i is known for the {design.ARCH}")
+    f = _ARCH_INFO[design.ARCH][0]
+    return None if f is None else float(f(design))
+
+
+def is_serial_singular(design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarray:
+    """True where the pose is reachable and some |m_i| <= tol * :func:`serial_scale`, shape S.
+
+    3-PRR: a leg perpendicular to its slider; 3-RRR: a leg's links aligned; 3-RPR: never
+    (its arc ends are joint limits, where m_i = rho_i is rho_min or rho_max, not 0).
+    Arguments are those of :func:`prr3.inverse_kinematics`; ``tol`` is relative, >= 0.
+    """
+    tol = float(check_finite("tol", tol))
+    if tol < 0:
+        raise ValueError(f"tol must be a relative tolerance >= 0, got {tol!r}")
+    ik = inverse_kinematics(design, x, y, theta, mode)
+    scale = serial_scale(design)
+    if scale is None:
+        return ik.reachable & False
+    return ik.reachable & np.any(np.abs(ik.m) <= tol * scale, axis=-1)
+
+
+def is_parallel_singular(design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarray:
+    """True where the pose is reachable and |det A_bar| <= tol * (product of its row norms)
+    (Hadamard ratio, dimensionless), any architecture. Shape S."""
     J = jacobians(design, x, y, theta, mode)
     norms = np.prod(np.linalg.norm(J.A_bar, axis=-1), axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -40,45 +125,75 @@ def is_parallel_singular(design: Design, x, y, theta, mode, tol: float = 1e-9) -
     return J.ik.reachable & (ratio <= tol)
 
 
-def leg_axes_meeting_point(design: Design, x, y, theta, mode) -> np.ndarray:
-    """Least-squares meeting point of the three leg axes B_i C_i, shape S + (2,), mm.
+def leg_axes_meeting_point(design, x, y, theta, mode) -> np.ndarray:
+    """Least-squares meeting point of the three leg axes, shape S + (2,), mm.
 
-    At a parallel singularity the axes are concurrent and this is their common
-    point; it is ``inf`` when the axes are parallel (meeting at infinity).
+    Leg i's axis is the line through C_i along w_i, the first two entries of row i of A
+    (3-PRR, 3-RRR: w_i = c_i - b_i, the line B_i C_i; 3-RPR: w_i = c_i - a_i, the line
+    A_i C_i).  At a parallel singularity the axes are concurrent and this is their
+    common point; it is ``inf`` when the axes are parallel (meeting at infinity), NaN
+    where the pose is not reachable.
     """
     J = jacobians(design, x, y, theta, mode)
-    lv = J.ik.l_vec
+    lv = J.ik.w
     nrm = np.stack([-lv[..., 1], lv[..., 0]], axis=-1)
     nrm = nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)
     rhs = np.sum(nrm * J.ik.C, axis=-1)
     M = np.einsum("...ik,...il->...kl", nrm, nrm)
     v = np.einsum("...ik,...i->...k", nrm, rhs)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cond = np.linalg.cond(M) if M.size else np.zeros(M.shape[:-2])
+    finite = np.all(np.isfinite(M), axis=(-2, -1))   # False where the pose is not reachable
+    cond = np.full(M.shape[:-2], np.inf)
+    if np.any(finite):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cond[finite] = np.linalg.cond(M[finite])
     sol = np.full(M.shape[:-1], np.inf)
+    sol[~finite] = np.nan
     good = np.isfinite(cond) & (cond < 1e12)
     if np.any(good):
         sol[good] = np.linalg.solve(M[good], v[good][..., None])[..., 0]
     return sol
 
 
-def orientation_margin(design: Design, x, y, theta) -> np.ndarray:
-    """min_i (l - |h_i|) at poses, mm: >= 0 iff reachable (mode independent). Shape S."""
+def orientation_margin(design, x, y, theta) -> np.ndarray:
+    """The smallest leg slack at poses: >= 0 iff the pose is reachable (mode independent). Shape S.
+
+    Per leg, min(v_i - lo_i, hi_i - v_i) for its reach function v_i at C_i (the arc's
+    sinusoid at this theta, from the architecture's ``arc`` taken at C_i with r = 0):
+
+    * 3-PRR: l - |h_i|, mm (h_i the signed distance of C_i to the slider's line);
+    * 3-RPR, 3-RRR: the slack of the distance u_i = |C_i - A_i| within [sqrt lo_i, sqrt hi_i]
+      (3-RPR: [rho_min, rho_max], 3-RRR: [|l1 - l2|, l1 + l2]), mm, computed as
+      (v_i - lo_i) / (u_i + sqrt lo_i) and (hi_i - v_i) / (sqrt hi_i + u_i) so that its sign is
+      exactly that of the squared-distance slack.
+
+    At a reachable pose this is the distance (mm) from P to the boundary of the workspace
+    at this orientation (each leg's slack is P's distance to a line or a circle).  An
+    architecture not described in this module gets min(v - lo, hi - v) in its arc's units.
+    """
     x = check_finite("x", x)
     y = check_finite("y", y)
     theta = check_finite("theta", theta)
     x, y, theta = np.broadcast_arrays(x, y, theta)
-    P = np.stack([x, y], axis=-1)[..., None, :]
-    ang = theta[..., None] + PHI
-    C = P + design.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-    h = np.sum((C - design.A) * design.normal, axis=-1)
-    return np.min(design.l - np.abs(h), axis=-1)
+    kind = _reach_kind(design)
+    xf, yf, tf = x.reshape(-1), y.reshape(-1), theta.reshape(-1)
+    out = np.empty(xf.shape)
+    for a in range(0, xf.size, _BLOCK):
+        b = slice(a, a + _BLOCK)
+        P = np.stack([xf[b], yf[b]], axis=-1)[..., None, :]
+        ang = tf[b][..., None] + PHI
+        C = P + design.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)   # (n, 3, 2)
+        co = _leg_arcs(design, C[..., 0], C[..., 1], 0.0)
+        out[b] = np.min(_slack(kind, co[..., 0], co[..., 3], co[..., 4]), axis=-1)
+    return out.reshape(x.shape)
 
 
-def workspace_margin(design: Design, x, y, n_theta: int = 1440) -> np.ndarray:
-    """max over theta of :func:`orientation_margin`, mm: >= 0 iff P is in the Cartesian workspace.
+def workspace_margin(design, x, y, n_theta: int = 1440) -> np.ndarray:
+    """max over theta of :func:`orientation_margin` (mm), sampled: >= 0 (up to the sampling)
+    iff P is in the Cartesian workspace. Shape S.
 
-    Sampled on ``n_theta`` orientations (error <= r (pi / n_theta)^2 / 2).
+    Sampled on ``n_theta`` orientations: a lower bound of the true maximum (3-PRR: within
+    r (pi / n_theta)^2 / 2).  The exact sign, in closed form, is that of
+    :func:`prr3.analysis.boundary.exact_margin`.
     """
     x = check_finite("x", x)
     y = check_finite("y", y)
@@ -103,9 +218,9 @@ class Curves:
         return iter(self.lines)
 
 
-def _grid(design: Design, n: int, extent):
+def _grid(design, n: int, extent):
     if extent is None:
-        w = design.R + design.r + design.l
+        w = design.architecture.extent(design)
         extent = (-w, w, -w, w)
     x = np.linspace(extent[0], extent[1], int(n))
     y = np.linspace(extent[2], extent[3], int(n))
@@ -117,31 +232,42 @@ def _contour(x, y, z, level=0.0) -> Curves:
     return Curves([np.asarray(c) for c in gen.lines(level)])
 
 
-def workspace_boundary(design: Design, n: int = 401, extent=None, n_theta: int = 1440) -> Curves:
-    """Boundary of the Cartesian workspace (positions reachable with some theta).
+def workspace_boundary(design, n: int = 401, extent=None, n_theta: int = 1440) -> Curves:
+    """Boundary of the Cartesian workspace (positions reachable with some theta): the zero
+    contour of :func:`workspace_margin` on an ``n`` x ``n`` grid over ``extent`` = (xmin, xmax,
+    ymin, ymax), mm (default: the square of half width ``design.architecture.extent(design)``).
 
-    It is made of serial singularities (section 2.3): at the boundary the only
-    reachable orientation puts a leg perpendicular to its slider.
+    At the boundary the only reachable orientation puts a leg at the end of its range:
+    a serial singularity for the 3-PRR (a leg perpendicular to its slider, section 2.3)
+    and the 3-RRR (a leg's links aligned), a joint limit for the 3-RPR.
     """
     x, y = _grid(design, n, extent)
     X, Y = np.meshgrid(x, y)
     return _contour(x, y, workspace_margin(design, X, Y, n_theta))
 
 
-def constant_orientation_boundary(design: Design, theta: float, n: int = 401, extent=None) -> Curves:
-    """Boundary of the workspace at fixed theta: the serial-singularity lines |h_i| = l."""
+def constant_orientation_boundary(design, theta: float, n: int = 401, extent=None) -> Curves:
+    """Boundary of the workspace at fixed theta (rad): the zero contour of
+    :func:`orientation_margin` (3-PRR: the serial-singularity lines |h_i| = l; 3-RPR, 3-RRR:
+    circles |C_i - A_i| = a bound of the leg's range).  Grid as in :func:`workspace_boundary`."""
     x, y = _grid(design, n, extent)
     X, Y = np.meshgrid(x, y)
     return _contour(x, y, orientation_margin(design, X, Y, theta))
 
 
-def parallel_singularity_curves(design: Design, theta: float, mode: int, n: int = 401,
+def parallel_singularity_curves(design, theta: float, mode: int, n: int = 401,
                                 extent=None) -> Curves:
-    """Curves det A = 0 in the (x, y) plane at orientation theta (rad) in working mode ``mode``.
+    """Curves det A = 0 in the (x, y) plane (mm) at orientation theta (rad) in working mode
+    ``mode`` of the design's architecture.  Grid as in :func:`workspace_boundary`.
 
     Only the reachable part of the plane is searched (det A is undefined elsewhere).
+
+    Raises
+    ------
+    ValueError
+        If ``mode`` is not a working mode of the architecture.
     """
-    check_mode(mode)
+    check_mode(mode, design)
     x, y = _grid(design, n, extent)
     X, Y = np.meshgrid(x, y)
     J = jacobians(design, X, Y, float(theta), int(mode))
@@ -149,16 +275,16 @@ def parallel_singularity_curves(design: Design, theta: float, mode: int, n: int 
     return _contour(x, y, z)
 
 
-def parallel_singularity_on_line(design: Design, theta: float, mode: int, x: float = 0.0, n: int = 1201):
+def parallel_singularity_on_line(design, theta: float, mode: int, x: float = 0.0, n: int = 1201):
     """The lowest y (mm) on the vertical line x = ``x`` where det A changes sign at orientation
     ``theta`` in ``mode`` and the three leg axes meet at a finite point; None if there is none.
 
-    The line is sampled on ``n`` points over |y| <= R + r + l; each sign change
-    brackets a root, refined by brentq.
+    The line is sampled on ``n`` points over |y| <= ``design.architecture.extent(design)``
+    (3-PRR: R + r + l); each sign change brackets a root, refined by brentq.
     """
     from scipy.optimize import brentq
-    check_mode(mode)
-    span = design.R + design.r + design.l
+    check_mode(mode, design)
+    span = design.architecture.extent(design)
     ys = np.linspace(-span, span, int(n))
     vals = jacobians(design, float(x), ys, float(theta), int(mode)).det_A
     ok = np.isfinite(vals[:-1]) & np.isfinite(vals[1:]) & (np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)
@@ -173,17 +299,17 @@ def parallel_singularity_on_line(design: Design, theta: float, mode: int, x: flo
     return None
 
 
-def first_restricted_position(design: Design, direction: float, fractions=None):
+def first_restricted_position(design, direction: float, fractions=None):
     """Walking out from O along the ray of angle ``direction`` (rad), the first position where
     the reachable orientations are not the whole circle.
 
-    ``fractions`` are the steps, in units of R + r + l (default 0.2 to 1.5 in 27 steps, then,
-    if none of those is reachable with a partial arc, as with short legs whose workspace lies
-    inside 0.2 (R + r + l), 0 to 1.5 in 301 steps).
+    ``fractions`` are the steps, in units of the architecture's extent (3-PRR: R + r + l;
+    default 0.2 to 1.5 in 27 steps, then, if none of those is reachable with a partial arc,
+    as with short legs whose workspace lies inside 0.2 extents, 0 to 1.5 in 301 steps).
     Returns ``(x, y, arcs)`` (mm, mm, the arcs of :func:`prr3.reachable_theta_arcs`).
     """
     from .orientation import reachable_theta_arcs
-    span = design.R + design.r + design.l
+    span = design.architecture.extent(design)
     tries = ([np.linspace(0.2, 1.5, 27), np.linspace(0.0, 1.5, 301)] if fractions is None
              else [np.asarray(fractions, dtype=float)])
     u = np.array([math.cos(direction), math.sin(direction)])
@@ -196,7 +322,7 @@ def first_restricted_position(design: Design, direction: float, fractions=None):
     raise ValueError("no position along this ray restricts the orientation; give other fractions")
 
 
-def arc_start_pose(design: Design, x: float, y: float, theta0: float, mode: int) -> float:
+def arc_start_pose(design, x: float, y: float, theta0: float, mode: int) -> float:
     """``theta0`` (an arc end, rad) nudged inside its arc by the least of 0, 1e-13 ... 1e-10 rad
     that makes the pose reachable (round-off can put the computed end just outside)."""
     for nudge in (0.0, 1e-13, 1e-12, 1e-11, 1e-10):

@@ -89,9 +89,12 @@ def _inside_workspace(design, clearance: float = 6.0):
     """keep(x, y): the point lies at least about ``clearance`` mm inside the workspace boundary
     (None, keep every label, where the architecture's boundary is not known in closed form)."""
     from ..analysis.boundary import EXACT_MARGINS
+    from ..analysis.singularities import _reach_kind, workspace_margin
     margin = EXACT_MARGINS.get(design.ARCH)
     if margin is None:
         return None
+    if _reach_kind(design) != "distance":  # the exact margin is in mm^2 there: the sampled one is in mm
+        return lambda x, y: bool(workspace_margin(design, x, y) >= clearance)
     return lambda x, y: bool(margin(design, x, y) >= clearance)
 
 
