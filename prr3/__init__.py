@@ -68,6 +68,7 @@ _API = {
     "analysis.characteristic": (
         "CharacteristicLength", "find_characteristic_length", "isotropy_residual", "kappa_K_bar",
     ),
+    "analysis.regions": ("AspectRegions", "aspect_regions",),
     "analysis.table1": ("PAPER_TABLE1", "Table1", "table1",),
     "motion.assembly": (
         "AssemblyModes", "AssemblyBatch", "assembly_modes", "solve_assembly",

@@ -45,7 +45,7 @@ isotropy_search jacobians leg_axes_meeting_point mode_of_signs mode_signs orient
 parallel_singularity_curves path_report path_study position_grid reachable_theta_arcs read_path_csv
 solve_assembly symmetry_between table1 workspace_boundary workspace_margin
 ModeSymmetry find_symmetries induced_mode_map mode_classes
-CharacteristicLength find_characteristic_length isotropy_residual kappa_K_bar
+CharacteristicLength find_characteristic_length isotropy_residual kappa_K_bar AspectRegions aspect_regions
 """.split())
 
 
