@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..arch import architecture_of
-from ..motion.jacobians import inverse_conditions, jacobians
+from ..motion.jacobians import conditions_of, jacobians
 from .orientation import MATRICES, best_over_theta
 
 __all__ = ["pose_records", "CHUNK"]
@@ -32,7 +32,7 @@ def _num(v):
 def _at_theta(design, x, y, theta, mode) -> list:
     arch = architecture_of(design)
     J = jacobians(design, x, y, theta, mode)
-    c = inverse_conditions(design, x, y, theta, mode)
+    c = conditions_of(J)  # from the same Jacobians: the inverse kinematics solved once
     out = []
     for j in range(x.size):
         ok = bool(J.ik.reachable[j])

@@ -76,9 +76,9 @@ def _cmd_pose(a):
 
 def _pose_batch(a, d):
     """``pose --csv``: every row checked before the first is computed, then one JSON line a row."""
-    from ..analysis.poses import pose_records
     import numpy as np
 
+    from ..analysis.poses import pose_records
     from ..motion.posefile import read_pose_csv
     given = [o for o, v in (("--x", a.x), ("--y", a.y), ("--theta", a.theta)) if v is not None]
     if given:

@@ -18,7 +18,7 @@ import numpy as np
 from ..engine.conditioning import inverse_condition, inverse_condition_diag
 from .kinematics import InverseKinematics, inverse_kinematics
 
-__all__ = ["Jacobians", "jacobians", "InverseConditions", "inverse_conditions"]
+__all__ = ["Jacobians", "jacobians", "InverseConditions", "inverse_conditions", "conditions_of"]
 
 
 @dataclass(frozen=True)
@@ -95,7 +95,12 @@ def inverse_conditions(design, x, y, theta, mode) -> InverseConditions:
     K_bar is given 1/kappa = 0 where some m_i = 0 (serial singularity: K_bar
     is unbounded there).
     """
-    J = jacobians(design, x, y, theta, mode)
+    return conditions_of(jacobians(design, x, y, theta, mode))
+
+
+def conditions_of(J: Jacobians) -> InverseConditions:
+    """The :class:`InverseConditions` of Jacobians already computed (what :func:`inverse_conditions`
+    returns at the same poses, without solving the inverse kinematics again)."""
     serial = np.any(J.ik.m == 0.0, axis=-1)
     K_bar = np.where(serial[..., None, None], 0.0, J.K_bar)
     icK = inverse_condition(K_bar)
