@@ -151,10 +151,23 @@ def _grid(design, n_xy):
     return np.linspace(-w, w, n_xy)
 
 
+def _root_at(design, mode, t, start):
+    """Least squares in (x, y) for an isotropic pose at orientation ``t`` (rad) from ``start``
+    (mm): ``(L*, x, y)`` if the residual falls below :data:`ROOT_TOL`, else None."""
+    from scipy.optimize import least_squares
+
+    def f(p):
+        return np.nan_to_num(isotropy_residual(design, p[0], p[1], t, mode)[0], nan=10.0)
+    sol = least_squares(f, start, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
+    v, L = isotropy_residual(design, sol.x[0], sol.x[1], t, mode)
+    if np.all(np.isfinite(v)) and float(np.linalg.norm(v)) < ROOT_TOL:
+        return float(L), float(sol.x[0]), float(sol.x[1])
+    return None
+
+
 def _roots_at(design, mode, thetas, xs, chunk=8):
     """Per orientation, least squares in (x, y) from the grid node of smallest |e| (if below
     :data:`START_RESIDUAL`); the roots found, as (L*, x, y, theta)."""
-    from scipy.optimize import least_squares
     X, Y = np.meshgrid(xs, xs)
     found = []
     for s in range(0, thetas.size, chunk):
@@ -164,31 +177,24 @@ def _roots_at(design, mode, thetas, xs, chunk=8):
         r = np.where(np.isfinite(r), r, np.inf).reshape(th.size, -1)
         for j, t in enumerate(th):
             b = int(np.argmin(r[j]))
-            if not r[j, b] < START_RESIDUAL:
-                continue
-
-            def f(p, t=t):
-                return np.nan_to_num(isotropy_residual(design, p[0], p[1], t, mode)[0], nan=10.0)
-            sol = least_squares(f, [X.flat[b], Y.flat[b]], xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
-            v, L = isotropy_residual(design, sol.x[0], sol.x[1], t, mode)
-            if np.all(np.isfinite(v)) and float(np.linalg.norm(v)) < ROOT_TOL:
-                found.append((float(L), float(sol.x[0]), float(sol.x[1]), float(t)))
+            if r[j, b] < START_RESIDUAL:
+                root = _root_at(design, mode, float(t), [X.flat[b], Y.flat[b]])
+                if root is not None:
+                    found.append(root + (float(t),))
     return found
 
 
 def _refine_max(design, mode, best, dth):
     """Maximise L* over theta near an isotropic orientation (x, y re-solved at each theta)."""
-    from scipy.optimize import least_squares, minimize_scalar
+    from scipy.optimize import minimize_scalar
     state = {"p": np.array(best[1:3])}
 
     def neg_L(t):
-        sol = least_squares(lambda p: np.nan_to_num(isotropy_residual(design, p[0], p[1], t, mode)[0], nan=10.0),
-                            state["p"], xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
-        v, L = isotropy_residual(design, sol.x[0], sol.x[1], t, mode)
-        if not (np.all(np.isfinite(v)) and float(np.linalg.norm(v)) < ROOT_TOL):
+        root = _root_at(design, mode, t, state["p"])
+        if root is None:
             return 0.0
-        state["p"] = sol.x
-        return -float(L)
+        state["p"] = np.array(root[1:])
+        return -root[0]
 
     t0 = best[3]
     res = minimize_scalar(neg_L, bounds=(t0 - dth, t0 + dth), method="bounded", options={"xatol": 1e-12})
