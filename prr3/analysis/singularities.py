@@ -32,20 +32,11 @@ __all__ = [
     "parallel_singularity_on_line", "first_restricted_position", "arc_start_pose",
 ]
 
-#: Per architecture: the length scale of |m_i| (None: no serial singularity inside the joint
-#: limits) and what the arc's sinusoid v_i is ("distance": a signed distance of C_i to a line,
-#: mm, unit gradient in P; "squared": |C_i - A_i|^2, mm^2).  An architecture missing here gets
-#: margins in its arc's own units, and :func:`serial_scale` raises ValueError for it.
-_ARCH_INFO = {
-    "3-PRR": (lambda d: d.l, "distance"),          # m_i = (c_i - b_i)^T alpha_i, |m_i| <= l, mm
-    "3-RPR": (None, "squared"),                    # m_i = rho_i >= rho_min > 0, mm
-    "3-RRR": (lambda d: d.l1 * d.l2, "squared"),   # m_i = l1 D_i sin beta_i, |m_i| <= l1 l2, mm^2
-}
 _BLOCK = 1 << 15  # points per call of the compiled arc table (bounds the scratch memory)
 
 
 def _reach_kind(design) -> str:
-    return _ARCH_INFO.get(design.ARCH, (None, "raw"))[1]
+    return architecture_of(design).arc_kind
 
 
 def _leg_arcs(design, x, y, r) -> np.ndarray:
@@ -91,10 +82,9 @@ def serial_scale(design):
     ValueError
         For an architecture whose scale of m_i is not known here.
     """
-    architecture_of(design)
-    if design.ARCH not in _ARCH_INFO:
+    f = architecture_of(design).m_scale
+    if isinstance(f, str):
         raise ValueError(f"no serial-singularity scale of m_i is known for the {design.ARCH}")
-    f = _ARCH_INFO[design.ARCH][0]
     return None if f is None else float(f(design))
 
 

@@ -65,6 +65,12 @@ class Architecture:
     summary : str               one line for ``--help`` and the README.
     unreachable : str           why a pose is not reachable, for messages.
     joint_range : callable      ``design -> (lo, hi)``: the actuated joints' limits (default none).
+    m_scale : callable or None  ``design -> float``: the largest |m_i| (mm or mm^2), the scale of a
+                                serial-singularity test; None: no m_i vanishes inside the joint limits;
+                                ``"unknown"`` (the default): not declared, the test refuses it.
+    arc_kind : str              what the arc's sinusoid v_i is: ``"distance"`` (a signed distance of C_i
+                                to a line, mm, unit gradient in P), ``"squared"`` (|C_i - A_i|^2, mm^2), or
+                                ``"raw"`` (nothing known: margins are in the arc's own units).
     """
 
     name: str
@@ -81,6 +87,8 @@ class Architecture:
     summary: str
     unreachable: str
     joint_range: Callable = field(default=lambda design: (-np.inf, np.inf), compare=False)
+    m_scale: Callable | str | None = field(default="unknown", compare=False)
+    arc_kind: str = field(default="raw", compare=False)
     module: str = field(default="", compare=False)
 
     @property

@@ -74,4 +74,5 @@ ARCHITECTURE = register(Architecture(
     joint="rho", joint_unit="mm", angular_joints=False, joints_to_legs=joints_to_legs,
     extent=lambda design: design.R + design.r + design.l,
     summary="prismatic joints along the sides of the base triangle, legs of length l",
+    m_scale=lambda design: design.l, arc_kind="distance",  # m_i = (c_i - b_i)^T alpha_i, |m_i| <= l
     unreachable="some C_i is farther than l from its slider line", module=__name__))

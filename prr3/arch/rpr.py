@@ -103,4 +103,5 @@ ARCHITECTURE = register(Architecture(
     extent=lambda design: design.R + design.r + design.rho_max,
     summary="actuated prismatic legs between revolutes at A_i and C_i, rho_min <= rho_i <= rho_max",
     unreachable="some leg length |C_i - A_i| is outside [rho_min, rho_max]",
+    m_scale=None, arc_kind="squared",  # m_i = rho_i >= rho_min > 0: no serial singularity
     joint_range=lambda design: (design.rho_min, design.rho_max), module=__name__))

@@ -114,4 +114,5 @@ ARCHITECTURE = register(Architecture(
     joint="q", joint_unit="rad", angular_joints=True, joints_to_legs=joints_to_legs,
     extent=lambda design: design.R + design.r + design.l1 + design.l2,
     summary="actuated revolutes at A_i, proximal links l1, distal links l2",
+    m_scale=lambda design: design.l1 * design.l2, arc_kind="squared",  # |m_i| <= l1 l2, mm^2
     unreachable="some |C_i - A_i| is outside [|l1 - l2|, l1 + l2]", module=__name__))
