@@ -1,15 +1,16 @@
 """The characteristic length of any architecture (prr3.analysis.characteristic, ``isotropy``):
 isotropy checked by numpy's singular values, the 3-PRR's sqrt(2) r, a dense search of poses x L."""
+import contextlib
+import io
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import prr3
 from prr3.analysis.characteristic import find_characteristic_length, isotropy_residual
+from prr3.cli import main
 
 DESIGNS = {"3-PRR": prr3.Design(), "3-PRR r=80": prr3.Design(R=200.0, r=80.0, l=250.0),
            "3-RPR": prr3.RPRDesign(), "3-RRR": prr3.RRRDesign()}
@@ -94,8 +95,11 @@ def test_3rrr_mode_2_has_no_isotropic_pose_and_min_kappa_is_at_most_the_dense_on
 
 
 def run(*args):
-    p = subprocess.run([sys.executable, "-m", "prr3", *args], capture_output=True, text=True, timeout=300)
-    return p.returncode, p.stdout, p.stderr
+    """``python -m prr3 args`` in this process (the command line's one error path included)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(list(args))
+    return rc, out.getvalue(), err.getvalue()
 
 
 def test_isotropy_command_json_contract():

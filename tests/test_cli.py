@@ -1,4 +1,6 @@
 """The command line: JSON shapes, reference values, exit statuses, one-line errors."""
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -6,9 +8,23 @@ import sys
 import pytest
 
 
-def run(*args):
+def run_process(*args):
+    """``python -m prr3 args`` in a new process."""
     p = subprocess.run([sys.executable, "-m", "prr3", *args], capture_output=True, text=True, timeout=300)
     return p.returncode, p.stdout, p.stderr
+
+
+def run(*args):
+    """``python -m prr3 args`` in this process (the same entry point and error path, without the
+    start-up of a new interpreter; the tests of the process itself use :func:`run_process`)."""
+    from prr3.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main([str(a) for a in args])
+        except SystemExit as e:  # argparse's --help
+            rc = e.code if isinstance(e.code, int) else 0
+    return rc, out.getvalue(), err.getvalue()
 
 
 def test_pose_with_theta_reference_values():
@@ -197,3 +213,10 @@ def test_path_json_and_errors(tmp_path):
         bad.write_text(text)
         rc, out, err = run("path", "--csv", str(bad))
         assert rc == 2 and line in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_a_new_process_answers_as_the_in_process_command():
+    """``python -m prr3`` itself (what the other tests call in this process): same output, same status."""
+    for args in (("pose", "--x", "50", "--y", "20", "--theta", "0.3", "--mode", "1", "--json"),
+                 ("pose", "--x", "1e9", "--y", "0", "--mode", "1")):
+        assert run_process(*args) == run(*args)
