@@ -36,7 +36,7 @@ from ._version import __version__
 _API = {
     "arch.design": ("Design", "PlanarDesign", "PAPER_DESIGN", "PHI",),
     "arch": (
-        "RPRDesign", "RRRDesign", "architecture=get", "architectures=names", "architecture_of",
+        "RPRDesign", "RRRDesign", "architecture=get", "architectures=names", "architecture_of", "design_from",
     ),
     "motion.kinematics": (
         "MODES", "mode_signs", "check_mode", "InverseKinematics", "inverse_kinematics",

@@ -10,6 +10,12 @@ the committed files).  Names, values, the design, the grid sizes and the output
 folder are all checked before anything runs; one run at a time may write into a
 folder (a lock), and an interrupted run leaves every file whole and no temporary.
 
+``--arch A`` runs the paper's chapters (notebooks 01-06, :data:`CHAPTERS`) for
+another architecture, with its own design parameters (``-p l1 130`` for the 3-RRR;
+defaults from the architecture), and needs ``--out``: the committed notebooks are
+the paper's 3-PRR.  Each chapter says, where a step of the paper does not apply to
+that architecture, why.
+
 The executed notebooks are made deterministic: papermill's timestamps, paths
 and durations are stripped from the metadata, so that two runs on one machine
 give byte-identical files.
@@ -26,7 +32,7 @@ from .checkout import FIGURE_DIR, NOTEBOOK_DIR, ROOT
 from .files import atomic_path, locked_dir, sweep_temporaries
 from .nbclean import WIDGET_VIEW, clean_notebook, coalesce_streams
 
-__all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "RULES", "notebooks", "notebook_parameters",
+__all__ = ["ROOT", "NOTEBOOK_DIR", "FIGURE_DIR", "RULES", "CHAPTERS", "PAPER_ARCH", "notebooks", "notebook_parameters",
            "check_parameters", "check_design", "check_sizes", "check_out", "coalesce_streams", "clean_notebook", "reproduce", "WIDGET_VIEW"]
 
 
@@ -64,15 +70,30 @@ RULES = {
     "n_theta": _integer("n_theta", checks.N_THETA_MIN, checks.N_THETA_MAX), "n_grid": _integer("n_grid", 3, 5001),
 }
 
+#: The architecture of the paper, of the committed notebooks and of ``reproduce`` without ``--arch``.
+PAPER_ARCH = "3-PRR"
+#: The notebooks that are the paper's chapters, which ``--arch`` runs for any architecture.
+CHAPTERS = ("01", "02", "03", "04", "05", "06")
+
 #: Notebook parameters the design is made of, and their defaults (the paper's design).
 DESIGN_DEFAULTS = {"R": 200.0, "r": 100.0, "l": 200.0, "L": None}
 #: Defaults of the grid parameters, as in the notebooks' ``parameters`` cells.
 GRID_DEFAULTS = {"step": 5.0, "exact_step": 2.5, "n_theta": 360}
 
 
-def notebooks(only=None) -> list:
-    """The notebooks of the paper, in order (``notebooks/NN_*.ipynb``)."""
+def notebooks(only=None, arch: str = PAPER_ARCH) -> list:
+    """The notebooks of the paper, in order (``notebooks/NN_*.ipynb``); for another architecture
+    than the paper's, the chapters only (:data:`CHAPTERS`)."""
     nbs = sorted(p for p in NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb"))
+    if arch != PAPER_ARCH:
+        every = nbs
+        nbs = [p for p in nbs if p.stem[:2] in CHAPTERS]
+        if only:
+            other = [o for o in only if str(o).strip() and not any(p.stem.startswith(o) or p.name == o for p in nbs)
+                     and any(p.stem.startswith(o) or p.name == o for p in every)]
+            if other:
+                raise ValueError(f"--only {other[0]}: --arch {arch} runs the paper's chapters only, choose from "
+                                 f"{', '.join(p.stem for p in nbs)}")
     if only is not None and any(not str(o).strip() for o in only):
         # every name starts with "": an empty shell variable would rerun every notebook
         raise ValueError("--only: an empty name matches every notebook; give a prefix such as 01, "
@@ -93,7 +114,7 @@ def notebook_parameters(path) -> dict:
     return {k: v["default"] for k, v in papermill.inspect_notebook(str(path)).items()}
 
 
-def check_parameters(pairs, nbs) -> dict:
+def check_parameters(pairs, nbs, arch: str | None = None) -> dict:
     """Validate ``[(name, value), ...]`` against the notebooks' parameters; return converted values.
 
     Raises
@@ -101,7 +122,8 @@ def check_parameters(pairs, nbs) -> dict:
     ValueError
         For a name no notebook declares, a name without a rule in :data:`RULES`,
         a value its rule refuses (the message starts with ``parameter NAME``),
-        or a design that :class:`prr3.Design` refuses.
+        or a design that :class:`prr3.Design` refuses.  With ``arch``, the design
+        parameters must be that architecture's, and only its design is checked.
     """
     declared = set()
     for p in nbs:
@@ -120,6 +142,17 @@ def check_parameters(pairs, nbs) -> dict:
         except ValueError as e:
             raise ValueError(f"parameter {e}") from None
     from .arch import get, names
+    if arch is not None:
+        a = get(arch)
+        design_names = {n for x in names() for n in get(x).parameters}
+        wrong = sorted(n for n in out if n in design_names and n not in a.parameters)
+        if wrong:
+            raise ValueError(f"parameter {wrong[0]} is not a parameter of the {a.name} (its design: "
+                             f"{', '.join(a.parameters)})")
+        kw = a.defaults()
+        kw.update({k: v for k, v in out.items() if k in kw})
+        a.design(**kw)
+        return out
     for name in names():  # every architecture's design the parameters change must be valid
         arch = get(name)
         if set(arch.parameters) & set(out):
@@ -129,7 +162,10 @@ def check_parameters(pairs, nbs) -> dict:
     return out
 
 
-def _design(params):
+def _design(params, arch: str = PAPER_ARCH):
+    from .arch import design_from
+    if arch != PAPER_ARCH:
+        return design_from(arch, **params)
     from .arch.design import Design
     return Design(**{k: params.get(k, v) for k, v in DESIGN_DEFAULTS.items()})
 
@@ -142,7 +178,7 @@ def _given(params, names) -> str:
 PREFLIGHT_NODES = 401
 
 
-def check_design(params) -> None:
+def check_design(params, arch: str = PAPER_ARCH) -> None:
     """Refuse, before any notebook runs, a design that the notebooks' story does not apply to.
 
     Two properties every notebook relies on, both cheap to decide:
@@ -160,7 +196,14 @@ def check_design(params) -> None:
     ------
     ValueError
         One line naming the parameters given and what fails.
+
+    For another architecture (``arch``) only the first property is checked, in its
+    first working mode: its chapters find their reference pose themselves (the
+    pose of its characteristic length) and say so where a step does not apply.
     """
+    if arch != PAPER_ARCH:
+        _check_workspace(params, arch)
+        return
     if not set(DESIGN_DEFAULTS) & set(params):
         return  # the paper's design
     import numpy as np
@@ -198,7 +241,24 @@ def check_design(params) -> None:
                              "modes 1 and 2")
 
 
-def check_sizes(params) -> "checks.GridCost":
+def _check_workspace(params, arch: str) -> None:
+    import numpy as np
+
+    from .analysis.loci import position_grid
+    from .analysis.orientation import best_over_theta
+    d = _design(params, arch)
+    a = d.architecture
+    w = a.extent(d)
+    step = max(params.get("step", GRID_DEFAULTS["step"]), 2 * w / (PREFLIGHT_NODES - 1))
+    X, Y = position_grid(d, step=step).mesh()
+    reach = best_over_theta(d, X, Y, modes=(a.modes[0],), n_theta=checks.N_THETA_MIN, method="exact").reachable
+    if not np.any(reach):
+        given = " ".join(f"{k} = {getattr(d, k):g}" for k in a.parameters if k != "L")
+        raise ValueError(f"--arch {a.name}: the workspace is empty in this design ({given} mm: no position of a "
+                         f"{step:.3g} mm grid is reachable with any orientation); the chapters need a workspace")
+
+
+def check_sizes(params, arch: str = PAPER_ARCH) -> "checks.GridCost":
     """Refuse grid parameters (``step``, ``exact_step``, ``n_theta``) whose computations cannot fit in memory.
 
     Estimates the two largest computations of the notebooks: the loci of
@@ -211,7 +271,7 @@ def check_sizes(params) -> "checks.GridCost":
         Peak memory of the larger, time of both.
     """
     from .analysis.loci import position_grid
-    d = _design(params)
+    d = _design(params, arch)
     n_theta = params.get("n_theta", GRID_DEFAULTS["n_theta"])
     total = None
     for name, where in (("step", "notebook 05's loci"), ("exact_step", "notebook 06's exact Table 1")):
@@ -266,7 +326,7 @@ def _atomic_write_nb(nb, path: Path):
             nbformat.write(nb, f)
 
 
-def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
+def reproduce(out=None, parameters=(), only=None, log=sys.stderr, arch: str = PAPER_ARCH) -> int:
     """Execute the notebooks in order; return a process exit status (0 ok, 1 a notebook failed).
 
     Every check runs before any notebook does, and raises ValueError (exit
@@ -277,6 +337,9 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
     apply to (:func:`check_design`), grids too large for memory
     (:func:`check_sizes`), or another run writing into the same folders.
 
+    With ``arch`` another architecture than the paper's, the chapters
+    (:data:`CHAPTERS`) run for it; ``out`` is then required.
+
     A notebook that fails is reported (file, cell, exception) and the others
     still run.  An interruption (Ctrl-C, SIGTERM) stops the kernel; every file
     is then either as it was or completely rewritten, and no temporary is left.
@@ -284,20 +347,27 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr) -> int:
     import papermill
     from papermill.exceptions import PapermillExecutionError
 
-    nbs = notebooks(only)
+    from .arch import get
+    arch = get(arch).name
+    nbs = notebooks(only, arch)
     if not nbs:
         raise ValueError(f"no notebooks found in {NOTEBOOK_DIR}")
     if parameters and out is None:
         raise ValueError("-p needs --out DIR: a parameter run writes its notebooks and figures there and never "
                          "rewrites the committed ones")
-    params = check_parameters(parameters, nbs)
+    if arch != PAPER_ARCH and out is None:
+        raise ValueError(f"--arch {arch} needs --out DIR: the committed notebooks are the paper's {PAPER_ARCH}, "
+                         "another architecture's chapters are written there")
+    params = check_parameters(parameters, nbs, None if arch == PAPER_ARCH else arch)
     if out is None:
         nb_out, fig_out = NOTEBOOK_DIR, FIGURE_DIR
     else:
         nb_out = check_out(out)
         fig_out = nb_out / "figures"
-    cost = check_sizes(params)
-    check_design(params)
+    cost = check_sizes(params, arch)
+    check_design(params, arch)
+    if arch != PAPER_ARCH:
+        params = {"arch": arch, **params}
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     # the paper's design: figures are checked for overlapping labels as under the test suite.  A
     # parameter run draws other designs, whose labels may touch: it is not refused for that

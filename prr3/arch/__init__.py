@@ -10,7 +10,7 @@ compiled ``leg`` and ``arc`` functions, ``joints_to_legs``, and a
 ``register(Architecture(...))`` call; copy ``rpr.py``) plus its import line below.
 """
 from .base import MODES, Architecture, geometry_tuple
-from .registry import architecture_of, get, names, register
+from .registry import architecture_of, design_from, get, names, register
 
 # registration: one line per architecture, in the order the command line lists them
 from . import prr  # noqa: E402,F401
@@ -20,5 +20,5 @@ from . import rrr  # noqa: E402,F401
 from .rpr import RPRDesign  # noqa: E402
 from .rrr import RRRDesign  # noqa: E402
 
-__all__ = ["Architecture", "MODES", "register", "get", "names", "architecture_of", "geometry_tuple",
+__all__ = ["Architecture", "MODES", "register", "get", "names", "architecture_of", "design_from", "geometry_tuple",
            "RPRDesign", "RRRDesign"]

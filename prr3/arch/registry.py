@@ -5,7 +5,7 @@ architecture module adds itself with :func:`register`.
 """
 from __future__ import annotations
 
-__all__ = ["register", "get", "names", "architecture_of"]
+__all__ = ["register", "get", "names", "architecture_of", "design_from"]
 
 _REGISTRY: dict = {}
 
@@ -38,3 +38,22 @@ def architecture_of(design) -> Architecture:
         raise TypeError(f"design must be a prr3 design ({', '.join(a.design.__name__ for a in _REGISTRY.values())}), "
                         f"got {type(design).__name__}")
     return arch
+
+
+def design_from(arch: str, **parameters):
+    """The design of architecture ``arch`` from a set of named parameters (mm) of every architecture.
+
+    A notebook's ``parameters`` cell names the design parameters of all the architectures
+    (``l`` of the 3-PRR, ``rho_min``, ``rho_max`` of the 3-RPR, ``l1``, ``l2`` of the 3-RRR);
+    this takes those ``arch`` has and leaves the others, so that one cell serves every
+    architecture.  A value ``None`` is the architecture's default (``L=None``: see the design).
+
+    Examples
+    --------
+    >>> design_from("3-RRR", R=200.0, r=100.0, l=200.0, l1=150.0, l2=150.0, L=None).l1
+    150.0
+    """
+    a = get(arch)
+    kw = a.defaults()
+    kw.update({k: v for k, v in parameters.items() if k in kw and v is not None})
+    return a.design(**kw)
