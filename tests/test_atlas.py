@@ -65,7 +65,7 @@ def reference(tmp_path_factory):
 def test_atlas_equals_index_at_sampled_designs(reference, capsys):
     ds = at.read_atlas(reference)
     assert ds["K_bar"].dims == ("mode", "r", "l") and list(ds["mode"].values) == [1, 2]
-    assert ds.attrs["arch"] == "3-PRR" and ds.attrs["R"] == 200.0 and ds.attrs["L"] == "sqrt(2) r"
+    assert ds.attrs["arch"] == "3-PRR" and ds.attrs["R"] == 200.0 and ds.attrs["L"] == "characteristic length in mode 1"
     assert ds.attrs["step"] == 12.5 and ds.attrs["n_theta"] == 90 and ds.attrs["prr3_version"] == prr3.__version__
     for i, j in [(0, 0), (1, 2), (2, 1)]:
         r, l = float(ds["r"][i]), float(ds["l"][j])

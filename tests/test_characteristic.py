@@ -128,3 +128,56 @@ def test_isotropy_bad_input_is_one_line_exit_2(args, words):
     rc, out, err = run("isotropy", *args)
     assert rc == 2 and out == "" and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1 and words in err, err
+
+
+@pytest.mark.parametrize("arch", ["3-PRR", "3-RPR", "3-RRR"])
+def test_no_pose_needs_a_length_above_sqrt2_r(arch):
+    # the bound of the module docstring: |k_i| = |w_i| delta_i with delta_i <= r; checked from the
+    # Jacobians directly, not through isotropy_residual
+    d = prr3.architecture(arch).design()
+    rng = np.random.default_rng(7)
+    n = 4000
+    x, y = rng.uniform(-250, 250, (2, n))
+    th = rng.uniform(-np.pi, np.pi, n)
+    for mode in d.architecture.modes[:3]:
+        J = prr3.jacobians(d, x, y, th, mode)
+        ok = J.ik.reachable & np.all(np.abs(J.ik.m) > 1e-6, axis=-1)
+        U = J.A[ok][:, :, :2] / J.ik.m[ok][:, :, None]
+        k = J.A[ok][:, :, 2] / J.ik.m[ok]
+        L_star = np.sqrt(2.0) * np.linalg.norm(k, axis=-1) / np.linalg.norm(U, axis=(-2, -1))
+        assert ok.sum() > 100
+        assert np.all(L_star <= np.sqrt(2.0) * d.r * (1 + 1e-12))
+
+
+def test_the_centre_shortcut_agrees_with_the_grid_search():
+    # 3-RRR mode 1: the search over the whole grid (without the shortcut at P = O) finds isotropic
+    # poses whose largest L is the bound the shortcut returns
+    from prr3.analysis.characteristic import _grid, _refine_max, _roots_at
+    d = prr3.RRRDesign()
+    c = prr3.find_characteristic_length(d, 1, n_theta=36)
+    thetas = -np.pi + 2 * np.pi * np.arange(36) / 36
+    found = _roots_at(d, 1, thetas, _grid(d, 21))
+    assert found
+    L, x, y, t = _refine_max(d, 1, max(found), 2 * np.pi / 36)
+    assert c.L == np.sqrt(2.0) * d.r
+    assert L <= c.L * (1 + 1e-12) and L == pytest.approx(c.L, rel=1e-7)
+
+
+def test_a_design_without_L_takes_its_own_characteristic_length():
+    # short links: the bound sqrt(2) r is not attained (the leg cannot be perpendicular to PC_i
+    # at P = O), the grid search finds L = 122.47 mm; index, without --L, normalises with it
+    from prr3.analysis.characteristic import design_length, with_design_length
+    d = prr3.RRRDesign(l1=60.0, l2=60.0)
+    c = design_length(d)
+    assert c.definition == "isotropic" and c.L < 0.99 * math.sqrt(2.0) * d.r
+    assert svd_kappa(d, *c.pose, 1, c.L) == pytest.approx(1.0, abs=1e-9)
+    assert with_design_length(d).L == c.L
+    assert with_design_length(prr3.RRRDesign()).L == math.sqrt(2.0) * 100.0
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["index", "--arch", "3-RRR", "--l1", "60", "--l2", "60", "--modes", "1", "--step", "20",
+                     "--n-theta", "36", "--json"]) == 0
+    got = json.loads(out.getvalue())["modes"]["1"]["K_bar"]
+    own = prr3.design_index(d.replace(L=c.L), modes=(1,), step=20.0, n_theta=36).modes[1].K_bar
+    borrowed = prr3.design_index(d, modes=(1,), step=20.0, n_theta=36).modes[1].K_bar
+    assert got == pytest.approx(own, rel=1e-12) and abs(own - borrowed) > 1e-3

@@ -13,6 +13,16 @@ unknowns have no solution in general; a symmetric pose (P = O with all legs alik
 3-PRR's modes 1 and 5) satisfies them for every orientation, with L* = sqrt(2) times the
 distance from P to the leg axes.  So:
 
+The length an isotropic pose can need is bounded, for every architecture whose rows of A are
+``[w_i^T, w_i^T E (c_i - p)]``: ``|k_i| = |w_i| delta_i`` with ``delta_i <= |C_i - P| = r`` the
+distance from P to leg i's axis, so ``|k|^2 <= r^2 ||U||_F^2`` and
+
+    L*(pose) <= sqrt(2) r,   with equality iff every leg axis is perpendicular to P C_i
+
+(gamma_i = pi/2, the paper's eq. 10).  :func:`find_characteristic_length` therefore looks first
+at P = O, where a symmetric mode is isotropic at every orientation: if L* reaches sqrt(2) r
+there, that is the characteristic length, exactly, without the grid search.
+
 * **isotropic** definition (the paper's): where isotropic poses exist, the characteristic
   length is the largest L* over them (for the 3-PRR, sqrt(2) r, at gamma = pi/2: the
   paper's "several isotropic configurations, whereas L is unique");
@@ -29,6 +39,7 @@ search was sampled.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -39,7 +50,7 @@ from ..engine.conditioning import inverse_condition
 from ..motion.jacobians import jacobians
 
 __all__ = ["isotropy_residual", "CharacteristicLength", "find_characteristic_length", "kappa_K_bar",
-           "ROOT_TOL", "DEFINITIONS"]
+           "design_length", "with_design_length", "NoCharacteristicLength", "REFERENCE_MODE", "ROOT_TOL", "DEFINITIONS"]
 
 #: a pose is isotropic when its residual |e| (dimensionless) is below this
 ROOT_TOL = 1e-10
@@ -47,8 +58,14 @@ ROOT_TOL = 1e-10
 DEFINITIONS = ("isotropic", "min-kappa")
 #: a least-squares search for an isotropic pose starts from a grid node whose |e| is below this
 START_RESIDUAL = 0.3
+#: the working mode whose characteristic length normalises a design made without L (every m_i > 0)
+REFERENCE_MODE = 1
 #: the min-kappa search keeps L within these multiples of sqrt(2) r (see :func:`find_characteristic_length`)
 L_BOUNDS = (0.1, 10.0)
+
+
+class NoCharacteristicLength(ValueError):
+    """A working mode reaches no pose away from its singularities (an empty workspace)."""
 
 
 def _parts(design, x, y, theta, mode):
@@ -243,6 +260,36 @@ def _min_kappa(design, mode, xs, thetas, bounds, starts=4):
     return best
 
 
+def _at_centre(design, mode, thetas, rounds: int = 4, points: int = 33):
+    """The bound attained at P = O: ``(n, L_lo, theta*)`` if some orientation there is isotropic
+    with L* = sqrt(2) r (to 1e-12 relative), where n orientations of ``thetas`` are isotropic
+    there with L* at least ``L_lo``; else None.
+
+    The largest L* is located by ``rounds`` zooms of ``points`` samples, each 16 times narrower:
+    L* is smooth at its maximum (delta = r sin gamma), so a theta within 5e-7 rad of it gives L*
+    to 1e-13 relative.  Vectorised numpy, and no scipy import (the command line's start-up)."""
+    def iso_L(t):
+        e, L = isotropy_residual(design, 0.0, 0.0, t, mode)
+        return np.where(np.all(np.abs(np.nan_to_num(e, nan=1.0)) < ROOT_TOL, axis=-1), L, -np.inf)
+    L = iso_L(thetas)
+    iso = np.isfinite(L)
+    if not np.any(iso):
+        return None
+    j = int(np.argmax(L))
+    t, best = float(thetas[j]), float(L[j])
+    half = 2.0 * math.pi / thetas.size
+    for _ in range(rounds):
+        ts = t + np.linspace(-half, half, points)
+        Ls = iso_L(ts)
+        k = int(np.argmax(Ls))
+        if Ls[k] > best:
+            t, best = float(ts[k]), float(Ls[k])
+        half /= 16.0
+    if best < math.sqrt(2.0) * design.r * (1.0 - 1e-12):
+        return None
+    return int(iso.sum()), float(np.min(L[iso])), t
+
+
 def find_characteristic_length(design, mode, n_theta: int = 180, n_xy: int = 41) -> CharacteristicLength:
     """The characteristic length of ``design`` in working ``mode`` (see the module docstring).
 
@@ -280,6 +327,13 @@ def find_characteristic_length(design, mode, n_theta: int = 180, n_xy: int = 41)
     if not 5 <= n_xy <= 401:
         raise ValueError(f"n_xy must be an integer in 5..401, got {n_xy!r}")
     thetas = -math.pi + 2.0 * math.pi * np.arange(n_theta) / n_theta
+    centre = _at_centre(design, mode, thetas)
+    if centre is not None:  # the bound sqrt(2) r is attained: nothing is larger (module docstring)
+        n, lo, t = centre
+        L = math.sqrt(2.0) * design.r
+        return CharacteristicLength(arch=arch.name, mode=mode, L=L, kappa_min=float(kappa_K_bar(design, 0.0, 0.0, t, mode, L)),
+                                    isotropic=True, definition="isotropic", pose=(0.0, 0.0, _wrap(t)),
+                                    L_range=(lo, L), n_isotropic=n, n_theta=n_theta, n_xy=n_xy)
     xs = _grid(design, n_xy)
     found = _roots_at(design, mode, thetas, xs)
     if found:
@@ -294,10 +348,41 @@ def find_characteristic_length(design, mode, n_theta: int = 180, n_xy: int = 41)
     bounds = (L_BOUNDS[0] * math.sqrt(2.0) * design.r, L_BOUNDS[1] * math.sqrt(2.0) * design.r)
     mk = _min_kappa(design, mode, xs, thetas, bounds)
     if mk is None:
-        raise ValueError(f"mode {mode} of this {arch.name} design reaches no pose away from its singularities "
+        raise NoCharacteristicLength(f"mode {mode} of this {arch.name} design reaches no pose away from its singularities "
                          "on the search grid: it has no characteristic length")
     kap, x, y, t, L = mk
     return CharacteristicLength(arch=arch.name, mode=mode, L=float(L), kappa_min=float(kap), isotropic=False,
                                 definition="min-kappa", pose=(float(x), float(y), _wrap(t)), L_range=None,
                                 n_isotropic=0, n_theta=n_theta, n_xy=n_xy,
                                 at_bound=bool(min(L / bounds[0], bounds[1] / L) < 1.0 + 1e-6))
+
+
+@functools.lru_cache(maxsize=512)
+def _design_length(cls, params: tuple) -> CharacteristicLength:
+    return find_characteristic_length(cls(**dict(params)), REFERENCE_MODE)
+
+
+def design_length(design) -> CharacteristicLength:
+    """The characteristic length of ``design`` in :data:`REFERENCE_MODE`: the L of a design made
+    without one, wherever prr3 normalises A (the command line, the atlas, notebooks 08, 09).
+
+    For every design where the bound sqrt(2) r is attained at P = O (the three default designs,
+    and 145 of the 147 designs of a 7 x 7 sweep of each architecture) this is sqrt(2) r, found
+    in milliseconds; otherwise the grid search of :func:`find_characteristic_length` (seconds),
+    remembered for the design.  The design's own ``L`` is not used.
+    """
+    arch = architecture_of(design)
+    params = tuple((n, float(getattr(design, n))) for n in arch.design.parameter_names())
+    return _design_length(arch.design, params)
+
+
+def with_design_length(design):
+    """``design`` with ``L`` its characteristic length in :data:`REFERENCE_MODE` (:func:`design_length`).
+
+    A design whose reference mode reaches no pose (an empty workspace: every index is then
+    undefined) keeps the bound sqrt(2) r.
+    """
+    try:
+        return design.replace(L=design_length(design).L)
+    except NoCharacteristicLength:
+        return design.replace(L=math.sqrt(2.0) * design.r)

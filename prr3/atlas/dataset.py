@@ -14,7 +14,10 @@ import numpy as np
 from .chunkcache import source_hash
 from .spec import VALUES, AtlasSpec
 
-__all__ = ["atlas_dataset", "write_atlas", "read_atlas"]
+__all__ = ["atlas_dataset", "write_atlas", "read_atlas", "OWN_LENGTH"]
+
+#: the ``L`` attribute of an atlas whose designs are each normalised by their own characteristic length
+OWN_LENGTH = "characteristic length in mode 1"
 
 _LONG_NAMES = {"A_bar": "mean best 1/kappa(A_bar) over theta", "B": "mean best 1/kappa(B) over theta",
                "K_bar": "mean best 1/kappa(K_bar) over theta", "area": "area of the positions reachable with some theta"}
@@ -35,7 +38,8 @@ def atlas_dataset(spec: AtlasSpec, values) -> "xarray.Dataset":
         Dimensions ``mode`` and the swept parameters (design names, e.g. ``r``, ``rho_max``),
         with coordinates (int32 mode numbers; mm); variables A_bar, B, K_bar (NaN where the
         workspace is empty) and area (mm^2); attributes: arch, each fixed parameter (mm; L is
-        the string ``"sqrt(2) r"`` when it follows r), step (mm), n_theta, the varied
+        the string :data:`OWN_LENGTH` when each design takes its characteristic length in
+        mode 1, :func:`prr3.analysis.characteristic.design_length`), step (mm), n_theta, the varied
         parameters, the prr3 version and the hash of its numerical source.
     """
     import xarray as xr
@@ -53,7 +57,7 @@ def atlas_dataset(spec: AtlasSpec, values) -> "xarray.Dataset":
     attrs = {"title": f"prr3 design atlas of the {spec.arch}", "arch": spec.arch,
              "varied": " ".join(a.name for a in spec.axes)}
     for n, val in spec.fixed:
-        attrs[n] = "sqrt(2) r" if val is None else float(val)
+        attrs[n] = OWN_LENGTH if val is None else float(val)
     attrs.update({"step": float(spec.step), "n_theta": int(spec.n_theta), "method": "exact",
                   "grid": "cell centres ((i + 1/2) step, (j + 1/2) step)",
                   "prr3_version": __version__, "prr3_source_sha256": source_hash()})

@@ -68,7 +68,7 @@ class AtlasSpec:
     arch : str                  architecture name.
     fixed : tuple of (str, float or None)
                                 every parameter that is not swept, in the design's order
-                                (``("L", None)``: L = sqrt(2) r of each design).
+                                (``("L", None)``: each design's characteristic length in mode 1).
     axes : tuple of Axis        the swept parameters (1 or 2), in the order given.
     modes : tuple of int        working modes.
     step : float                grid step of the index, mm.
@@ -160,7 +160,8 @@ def atlas_spec(arch: str = "3-PRR", vary=(), fixed=None, modes=None, step: float
         (``num == 1`` needs ``start == stop``).
     fixed : dict, optional
         Values of other parameters (mm); the rest take the architecture's defaults
-        (L: sqrt(2) r of each design).
+        (L: each design's characteristic length in mode 1,
+        :func:`prr3.analysis.characteristic.design_length`).
     modes : sequence of int, optional
         Working modes (default: all of the architecture's).
     step : float

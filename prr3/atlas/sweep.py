@@ -19,6 +19,7 @@ import numpy as np
 from .. import checks
 from ..arch import get as get_arch
 from .chunkcache import ChunkCache
+from ..analysis.characteristic import with_design_length
 from ..analysis.index import design_index
 from .dataset import atlas_dataset
 from .spec import VALUES, AtlasSpec
@@ -58,7 +59,10 @@ def compute_chunk(arch: str, parameters: list, modes: tuple, step: float, n_thet
     A = get_arch(arch)
     out = np.empty((len(parameters), len(modes) * len(VALUES)))
     for k, kw in enumerate(parameters):
-        r = design_index(A.design(**kw), modes=modes, step=step, n_theta=n_theta)
+        d = A.design(**kw)
+        if kw.get("L") is None:  # each design on its own scale: its characteristic length in mode 1
+            d = with_design_length(d)
+        r = design_index(d, modes=modes, step=step, n_theta=n_theta)
         out[k] = [getattr(r.modes[m], v) for m in modes for v in VALUES]
     return out
 

@@ -201,7 +201,7 @@ def _cmd_isotropy(a):
     from ..analysis.characteristic import find_characteristic_length
     if getattr(a, "design_L", None) is not None:
         raise UsageError(f"{PROG} isotropy: --L cannot be given: the command computes the characteristic length")
-    d = design(a)
+    d = design(a, own_length=False)
     d.architecture.check_mode(a.mode)
     c = interruptible(find_characteristic_length, d, a.mode, n_theta=a.n_theta)
     if c.at_bound:

@@ -101,15 +101,20 @@ def add_design(p, arch=True):
     for n, uses in seen.items():
         opt = "--" + n.replace("_", "-")
         if n == "L":
-            h = "normalising length of A_bar (default sqrt(2) r)"
+            h = ("normalising length of A_bar (default: the design's characteristic length in mode 1, "
+                 "sqrt(2) r where an isotropic pose attains it; see the isotropy command)")
         else:
             h = ", ".join(f"{a} {v:g}" for a, v in uses) if len(uses) < len(names()) else f"default {uses[0][1]:g}"
             h = f"{n} ({h})"
         g.add_argument(opt, dest="design_" + n, type=arg(checks.length, opt[2:]), default=None, help=h)
 
 
-def design(a):
-    """The design of the chosen architecture from the parsed options (an option of another one is an error)."""
+def design(a, own_length: bool = True):
+    """The design of the chosen architecture from the parsed options (an option of another one is an error).
+
+    Without ``--L`` its L is its characteristic length in mode 1
+    (:func:`prr3.analysis.characteristic.design_length`), unless ``own_length`` is False.
+    """
     from ..arch import get
     arch = get(getattr(a, "arch", "3-PRR"))
     given = {k[len("design_"):]: v for k, v in vars(a).items() if k.startswith("design_") and v is not None}
@@ -120,7 +125,11 @@ def design(a):
                          f"(its design options: {opts})")
     kw = arch.defaults()
     kw.update(given)
-    return arch.design(**kw)
+    d = arch.design(**kw)
+    if own_length and "L" not in given:
+        from ..analysis.characteristic import with_design_length
+        d = with_design_length(d)
+    return d
 
 
 def _n_theta(p, default=360, help="coarse theta samples (default 360)"):
