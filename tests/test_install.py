@@ -2,17 +2,23 @@
 
 The package's files (pyproject.toml, README.md, prr3/) are copied to a
 temporary folder first, so that the build leaves nothing in the checkout.
-pip resolves the dependencies declared in pyproject.toml (from its cache or
-the package index), then ``prr3 pose --help`` must run and print the same help
-as ``python -m prr3 pose --help`` in that environment.  This is the slowest
-test (about a minute: the environment is really new); it is one test.
+The new environment sees the test environment's installed dependencies (a
+path line in a ``.pth`` file: numpy, scipy, numba... are not downloaded and
+installed again, which took a minute), and pip installs the package alone
+(``--no-deps``) with the test environment's pip (``pip --python``).  ``pip
+check`` then verifies that every dependency pyproject.toml declares is
+installed at a version it allows; ``prr3 pose --help`` must run and print the
+same help as ``python -m prr3 pose --help`` in that environment, from the
+installed copy, not the checkout.
 """
 from __future__ import annotations
 
 import shutil
+import site
 import subprocess
 import sys
 import venv
+from pathlib import Path
 
 from prr3.reproduce import ROOT
 
@@ -25,12 +31,21 @@ def test_pip_install_into_a_fresh_venv_gives_the_prr3_command(tmp_path):
     shutil.copytree(ROOT / "prr3", src / "prr3", ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.nbi",
                                                                                "*.nbc"))
     env_dir = tmp_path / "venv"
-    venv.EnvBuilder(with_pip=True, clear=True).create(env_dir)
+    venv.EnvBuilder(with_pip=False, clear=True).create(env_dir)
     bin_dir = env_dir / ("Scripts" if sys.platform == "win32" else "bin")
     py = bin_dir / "python"
-    r = subprocess.run([str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile", str(src)],
-                       capture_output=True, text=True, timeout=1500)
+    new_site = subprocess.run([str(py), "-c", "import site; print(site.getsitepackages()[0])"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    deps = [p for p in site.getsitepackages() if Path(p, "numpy").is_dir()]
+    assert deps, "the test environment's numpy was not found"
+    # a path line only: the test environment's own .pth files (its link to this checkout) are not read
+    Path(new_site, "test-deps.pth").write_text(deps[0] + "\n")
+    pip = [sys.executable, "-m", "pip", "--python", str(py), "--disable-pip-version-check"]
+    r = subprocess.run(pip + ["install", "--quiet", "--no-deps", "--no-compile", str(src)],
+                       capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    r = subprocess.run(pip + ["check"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "prr3" not in r.stdout, r.stdout[-3000:] + r.stderr[-3000:]
     prr3 = bin_dir / "prr3"
     assert prr3.is_file(), "pip did not install the prr3 console script"
     r = subprocess.run([str(prr3), "pose", "--help"], capture_output=True, text=True, timeout=300, cwd=tmp_path)
