@@ -67,6 +67,7 @@ _API = {
     ),
     "analysis.characteristic": (
         "CharacteristicLength", "find_characteristic_length", "isotropy_residual", "kappa_K_bar",
+        "design_length", "with_design_length",
     ),
     "analysis.regions": ("AspectRegions", "aspect_regions",),
     "analysis.table1": ("PAPER_TABLE1", "Table1", "table1",),

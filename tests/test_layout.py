@@ -7,7 +7,7 @@ The layers, lowest first (README, "The package"):
 A module may import its own layer and the layers below it, never one above; ``article``
 and ``explore`` are siblings and do not import each other.  The package root's utilities
 (``checks``, ``errors``, ``files``, ``checkout``, ``nbclean``, ``_version``, ``_moved``)
-import nothing of prr3; ``reproduce`` runs the notebooks and sits beside the article.
+import nothing of prr3; ``reproduce`` runs the notebooks (``preflight`` checks a run first) and sits beside the article.
 """
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ ROOT = PKG.parent
 
 LAYERS = ["arch", "engine", "motion", "analysis", "atlas", "plotting", "article", "explore", "cli"]
 RANK = {"arch": 1, "engine": 2, "motion": 3, "analysis": 4, "atlas": 5, "plotting": 6,
-        "article": 7, "explore": 7, "reproduce": 7, "cli": 8}
+        "article": 7, "explore": 7, "reproduce": 7, "preflight": 7, "cli": 8}
 ROOT_UTILITIES = {"checks", "errors", "files", "checkout", "nbclean", "_version", "_moved"}
 
 #: every name ``import prr3`` offered before the layout in layers (it must keep them all)
@@ -36,7 +36,7 @@ AssemblyBatch AssemblyModes CharacteristicLengthFit Curves Design DesignIndex Di
 ForwardKinematics ISOTROPIC_THETA InverseConditions InverseKinematics IsotropySearch Jacobians Loci
 MATRICES MODES ModeIndex OrientationOptimum PAPER_DESIGN PAPER_TABLE1 PHI PathStudy PlanarDesign
 PositionGrid RPRDesign RRRDesign SYMMETRIES Symmetry Table1 apply_symmetry architecture
-architecture_of architectures assembly_modes assembly_modes_batch best_over_theta design_from
+architecture_of architectures assembly_modes assembly_modes_batch best_over_theta design_from design_length with_design_length
 characteristic_length check_mode compute_loci constant_orientation_boundary design_index
 direct_kinematics direct_kinematics_batch fit_characteristic_length fk_report forward_kinematics
 gamma_angles global_index inverse_condition inverse_condition_diag inverse_condition_svd
