@@ -164,7 +164,7 @@ class IsotropicOrientation:
     inverse_condition_A_bar, inverse_condition_K_bar : float   1/kappa there (1 = isotropic).
     gamma : ndarray, shape (3,)  signed gamma_i in [0, 2 pi), rad (:func:`gamma_angles`).
     det_A : float                det A, mm^4 (its sign says which aspect the pose is in).
-    m : ndarray, shape (3,)      m_i, mm (|m_i| = l: leg along its slider).
+    m : ndarray, shape (3,)      m_i, mm (3-PRR: |m_i| = l is a leg along its slider; 3-RRR: mm^2).
     """
 
     mode: int
@@ -177,41 +177,50 @@ class IsotropicOrientation:
 
 
 def isotropic_orientations(design: Design, mode=1, x: float = 0.0, y: float = 0.0,
-                           n_theta: int = 7200, tol: float = 1e-9) -> tuple:
-    """Every orientation at P = (x, y) where A_bar is isotropic for the design's L.
+                           n_theta: int = 7200, tol: float = 1e-9, matrix: str = "A_bar",
+                           L: float | None = None) -> tuple:
+    """Every orientation at P = (x, y) where A_bar (or K_bar) is isotropic for the design's L.
 
-    Samples 1/kappa(A_bar) on ``n_theta`` orientations of [-pi, pi), keeps the
+    Samples 1/kappa(``matrix``) on ``n_theta`` orientations of [-pi, pi), keeps the
     local maxima above 0.99 and refines each by a bounded scalar search
-    (scipy); a maximum is kept if 1/kappa(A_bar) >= 1 - ``tol`` there.  The
+    (scipy); a maximum is kept if 1/kappa >= 1 - ``tol`` there.  The
     peak at an isotropic orientation is a cusp (1/kappa falls off linearly), so
     a sampling with ``n_theta`` >= 3600 cannot step over it.
 
     Parameters
     ----------
-    design : Design
-    mode : int     working mode 1..8.
+    design : Design, RPRDesign or RRRDesign
+    mode : int     working mode of the design's architecture (3-PRR: 1..8).
     x, y : float   position of P, mm.
     n_theta : int  coarse samples on [-pi, pi), >= 360.
-    tol : float    accepted distance of 1/kappa(A_bar) from 1.
+    tol : float    accepted distance of 1/kappa from 1.
+    matrix : str   ``"A_bar"`` (the default; for the 3-PRR at P = O, where all |m_i| are
+                   equal, the same as K_bar) or ``"K_bar"`` (the isotropy of
+                   K_bar = B^-1 A_bar, the definition for any architecture).
+    L : float, optional   normalising length, mm (default: the design's own).
 
     Returns
     -------
     tuple of IsotropicOrientation, sorted by theta (empty if there is none).
     """
-    check_mode(mode)
+    check_mode(mode, design)
     mode = int(mode)
     n_theta = int(n_theta)
     if n_theta < 360:
         raise ValueError(f"n_theta must be an integer >= 360, got {n_theta!r}")
+    if matrix not in ("A_bar", "K_bar"):
+        raise ValueError(f"matrix must be 'A_bar' or 'K_bar', got {matrix!r}")
+    if L is not None:
+        design = design.replace(L=float(L))
     th = -math.pi + 2.0 * math.pi * np.arange(n_theta) / n_theta
-    a = np.nan_to_num(inverse_conditions(design, x, y, th, mode).A_bar, nan=-1.0)
+    a = np.nan_to_num(getattr(inverse_conditions(design, x, y, th, mode), matrix), nan=-1.0)
     prev, nxt = np.roll(a, 1), np.roll(a, -1)          # the samples are cyclic
     cand = np.flatnonzero((a >= prev) & (a >= nxt) & (a > 0.99))
     dth = 2.0 * math.pi / n_theta
     found = []
     for j in cand:
         def f(t):
-            v = inverse_conditions(design, x, y, t, mode).A_bar
+            v = getattr(inverse_conditions(design, x, y, t, mode), matrix)
             return 2.0 if not np.isfinite(v) else -float(v)
         res = optimize.minimize_scalar(f, bounds=(th[j] - dth, th[j] + dth), method="bounded",
                                        options={"xatol": 1e-13})
