@@ -13,7 +13,11 @@ measures are computed here, both within one working mode:
 At fixed theta the serial singularities are the lines |h_i| = l, where h_i is the
 distance of C_i to the i-th slider's line; h_i is affine in P with a unit
 gradient, so the position distance to them is exactly min_i (l - |h_i|)
-(:func:`prr3.orientation_margin`).  The parallel ones are found along rays from P
+(:func:`prr3.orientation_margin`).  Any architecture: the serial singularities are the
+ends of the legs' ranges where B is singular, and :func:`prr3.orientation_margin` is P's
+distance to them at fixed theta (3-RRR: the circles |C_i - A_i| = l1 + l2, |l1 - l2|, a
+leg's links aligned).  The 3-RPR has none (its arc ends are joint limits, m_i = rho_i > 0):
+its serial distances are inf.  The parallel ones are found along rays from P
 (``n_dir`` directions), each stopped where the pose leaves the workspace at that
 orientation, with the first sign change of det A refined by ``brentq``.  A
 tangency of det A to zero without a sign change is not detected.
@@ -30,7 +34,7 @@ from ..arch.design import Design
 from ..motion.jacobians import jacobians
 from ..motion.kinematics import check_mode
 from .orientation import reachable_theta_arcs
-from .singularities import orientation_margin
+from .singularities import orientation_margin, serial_scale
 
 __all__ = ["SingularityClearance", "singularity_clearance", "theta_clearance", "position_clearance"]
 
@@ -46,7 +50,7 @@ class SingularityClearance:
         (inf if there is none on the pose's reachable arc).
     position_parallel, position_serial : float
         Smallest distance from P at fixed theta to det A = 0 / to some m_i = 0, mm.
-    min_abs_m : float   min_i |m_i|, mm (0 at a serial singularity, l at most).
+    min_abs_m : float   min_i |m_i|, mm (0 at a serial singularity, l at most; 3-RRR: mm^2, l1 l2 at most).
     """
 
     theta_parallel: float
@@ -65,9 +69,10 @@ def theta_clearance(design: Design, x: float, y: float, theta: float, mode: int,
     """(parallel, serial) distance in orientation at fixed P, rad.
 
     The reachable arc holding ``theta`` is sampled on ``n_samples`` points; the
-    sign changes of det A nearest ``theta`` on either side are refined by brentq.
+    sign changes of det A nearest ``theta`` on either side are refined by brentq.  The serial
+    distance is that to the nearer arc end (inf for the 3-RPR, whose arc ends are joint limits).
     """
-    check_mode(mode)
+    check_mode(mode, design)
     arcs = reachable_theta_arcs(design, x, y)
     t = float(theta)
     arc = None
@@ -80,7 +85,7 @@ def theta_clearance(design: Design, x: float, y: float, theta: float, mode: int,
         raise ValueError(f"pose (x={x}, y={y}, theta={theta}) is not reachable")
     a, b = arc
     full = b - a >= 2 * math.pi - 1e-9
-    serial = math.inf if full else min(t - a, b - t)
+    serial = math.inf if full or serial_scale(design) is None else min(t - a, b - t)
     if full:   # the arc is the whole circle: search half a turn each way
         a, b = t - math.pi, t + math.pi
     eps = 1e-9 * max(1.0, b - a)
@@ -98,15 +103,19 @@ def position_clearance(design: Design, x: float, y: float, theta: float, mode: i
                        n_dir: int = 180, n_samples: int = 400) -> tuple:
     """(parallel, serial) distance in position at fixed theta, mm.
 
-    The serial one is the closed form min_i (l - |h_i|); the parallel one the
+    The serial one is the closed form min_i (l - |h_i|) (any architecture:
+    :func:`prr3.orientation_margin`; inf for the 3-RPR); the parallel one the
     nearest root of det A along ``n_dir`` rays from P, each sampled on
     ``n_samples`` points up to the workspace edge at this orientation.
     """
-    check_mode(mode)
+    check_mode(mode, design)
     serial = float(orientation_margin(design, x, y, theta))
     if serial < 0:
         raise ValueError(f"pose (x={x}, y={y}, theta={theta}) is not reachable")
-    span = design.R + design.r + design.l + math.hypot(x, y)   # the workspace lies within R + r + l of O
+    if serial_scale(design) is None:   # no m_i vanishes: the range ends are joint limits
+        serial = math.inf
+    # the workspace lies within the architecture's extent of O (3-PRR: R + r + l)
+    span = design.architecture.extent(design) + math.hypot(x, y)
     phi = 2 * math.pi * np.arange(int(n_dir)) / int(n_dir)
     s = np.linspace(0.0, span, int(n_samples))
     X = x + s[None, :] * np.cos(phi)[:, None]

@@ -22,11 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aspects import aspect_sign
+from .boundary import margin_scale
 from ..arch.design import Design
 from ..motion.jacobians import inverse_conditions
 from .orientation import MATRICES, best_over_theta
 from .singularities import orientation_margin
-from .table1 import PAPER_TABLE1
+from .table1 import PAPER_TABLE1, table1_modes
 
 __all__ = ["Protocol", "ProtocolResult", "ProtocolScan", "offset_grid", "scan_protocols", "sampled_conditions",
            "PAPER_ROUNDING"]
@@ -73,41 +74,55 @@ class ProtocolScan:
 
     results: tuple
 
-    def fitting(self, tol: float = PAPER_ROUNDING) -> tuple:
-        """The results that fit every paper entry within ``tol``."""
-        return tuple(r for r in self.results if r.fits(tol=tol))
+    def fitting(self, tol: float = PAPER_ROUNDING, reference=PAPER_TABLE1) -> tuple:
+        """The results that fit every entry of ``reference`` (default: the paper's) within ``tol``."""
+        return tuple(r for r in self.results if r.fits(reference, tol=tol))
 
-    def best(self, k: int = 5) -> tuple:
-        """The ``k`` results with the smallest largest gap to the paper."""
-        return tuple(sorted(self.results, key=lambda r: r.max_gap())[:k])
+    def best(self, k: int = 5, reference=PAPER_TABLE1) -> tuple:
+        """The ``k`` results with the smallest largest gap to ``reference`` (default: the paper's
+        Table 1; e.g. the exact index ``{mode: {matrix: value}}`` for another design)."""
+        return tuple(sorted(self.results, key=lambda r: r.max_gap(reference))[:k])
 
 
 def offset_grid(design: Design, step: float, offset: float = 0.0):
-    """Nodes (x, y) = ((i + offset) step, (j + offset) step) covering the workspace, mm; two (n, n) arrays."""
+    """Nodes (x, y) = ((i + offset) step, (j + offset) step) covering the workspace, mm; two (n, n) arrays.
+
+    The nodes cover the square of half width ``design.architecture.extent(design)`` (3-PRR:
+    R + r + l) and one step beyond, any architecture."""
     step = float(step)
     if not math.isfinite(step) or step <= 0:
         raise ValueError(f"grid step must be a positive number of mm, got {step!r}")
     if not 0.0 <= float(offset) < 1.0:
         raise ValueError(f"grid offset must be a fraction of the step in [0, 1), got {offset!r}")
-    w = design.R + design.r + design.l
+    w = design.architecture.extent(design)
     k = int(math.ceil(w / step)) + 1
     g = step * (np.arange(-k, k + 1) + float(offset))
     return np.meshgrid(g, g)
 
 
 #: a sample less than _SNAP * l outside its arc (in min_i(l - |h_i|)) is taken at the arc end: the
-#: same tolerance as the compiled optimiser's clamp (1e-9 on (l^2 - h^2) / l^2)
+#: same tolerance as the compiled optimiser's clamp (1e-9 on (l^2 - h^2) / l^2); other architectures:
+#: _SNAP times their longest leg reach (:func:`_snap_length`)
 _SNAP = 5e-10
+
+
+def _snap_length(design) -> float:
+    """The length (mm) the snap tolerance is relative to: l for the 3-PRR (its margin is a
+    distance), else the square root of the squared-distance margin's scale (3-RPR: rho_max,
+    3-RRR: l1 + l2)."""
+    s = margin_scale(design)
+    return s if design.architecture.arc_kind == "distance" else float(np.sqrt(s))
 
 
 def sampled_conditions(design: Design, xs, ys, theta, mode, snap: bool = False):
     """1/kappa of (A_bar, B, K_bar) and the sign of det A at nodes x (N,) times samples theta (M,).
 
     On a symmetric grid with theta on round multiples, some samples fall exactly on
-    an arc end (a leg exactly perpendicular to its slider, min_i(l - |h_i|) = 0), where
+    an arc end (3-PRR: a leg exactly perpendicular to its slider, min_i(l - |h_i|) = 0), where
     reachability is decided by round-off.  With ``snap=True`` such a sample (within
-    5e-10 l outside) is evaluated just inside its arc (the limit from inside, B = 0
-    there); by default it counts as :func:`prr3.inverse_conditions` decides.
+    5e-10 l outside; other architectures: 5e-10 of the longest leg reach) is evaluated just
+    inside its arc (the limit from inside, B = 0 there for the 3-PRR); by default it counts
+    as :func:`prr3.inverse_conditions` decides.
 
     Returns
     -------
@@ -119,7 +134,7 @@ def sampled_conditions(design: Design, xs, ys, theta, mode, snap: bool = False):
     c = inverse_conditions(design, xs, ys, th, mode)
     vals = np.stack([c.A_bar, c.B, c.K_bar], axis=-1)
     sign = np.sign(c.det_A)
-    near = ~c.reachable & (orientation_margin(design, xs, ys, th) >= -_SNAP * design.l) if snap else None
+    near = ~c.reachable & (orientation_margin(design, xs, ys, th) >= -_SNAP * _snap_length(design)) if snap else None
     if snap and near.any():
         i, j = np.nonzero(near)
         for eps in (1e-9, -1e-9):
@@ -143,7 +158,7 @@ def _check_steps(theta_steps, resolution):
 
 
 def scan_protocols(design: Design, theta_steps=(10, 12, 15, 18, 20, 24, 30), grid_steps=(10.0, 20.0),
-                   grid_offsets=(0.0, 0.5), resolution: float = 1.0, phases=None, modes=(1, 2),
+                   grid_offsets=(0.0, 0.5), resolution: float = 1.0, phases=None, modes=None,
                    aspect: bool = False, snap: bool = False) -> ProtocolScan:
     """The global index under every combination of theta step, theta phase, grid step and offset.
 
@@ -156,7 +171,8 @@ def scan_protocols(design: Design, theta_steps=(10, 12, 15, 18, 20, 24, 30), gri
     resolution : float                base theta sampling, deg (every phase is a multiple of it).
     phases : sequence of float, optional
         Phases to scan, deg (default: every multiple of ``resolution`` below each step).
-    modes : sequence of int
+    modes : sequence of int, optional   default: the modes of Table 1 the architecture has
+                                        (:func:`prr3.analysis.table1.table1_modes`: 1 and 2; 3-RPR: 1).
     aspect : bool   also (not instead) compute each protocol restricted to the aspect of the isotropic pose.
     snap : bool     count samples exactly at an arc end as reachable (:func:`sampled_conditions`).
 
@@ -168,7 +184,7 @@ def scan_protocols(design: Design, theta_steps=(10, 12, 15, 18, 20, 24, 30), gri
     if not 0 < resolution <= 30 or abs(360.0 / resolution - round(360.0 / resolution)) > 1e-9:
         raise ValueError(f"resolution must divide 360 deg, got {resolution!r}")
     steps = _check_steps(theta_steps, resolution)
-    modes = tuple(int(m) for m in modes)
+    modes = table1_modes(design) if modes is None else tuple(int(m) for m in modes)
     nb = int(round(360.0 / resolution))
     base = np.radians(resolution * np.arange(nb))
     signs = {m: aspect_sign(design, m) for m in modes} if aspect else {}

@@ -26,13 +26,16 @@ from ..files import write_text_atomic
 from .loci import compute_loci, position_grid
 from .orientation import MATRICES
 
-__all__ = ["PAPER_TABLE1", "Table1", "table1"]
+__all__ = ["PAPER_TABLE1", "TABLE1_MODES", "Table1", "table1", "table1_modes"]
 
 #: Table 1 as printed in the paper (mean 1/kappa; the paper labels it kappa).
 PAPER_TABLE1 = {
     1: {"A_bar": 0.354, "B": 0.709, "K_bar": 0.329},
     2: {"A_bar": 0.511, "B": 0.709, "K_bar": 0.460},
 }
+
+#: The working modes of the paper's Table 1 (section 3.5: every other mode is a symmetric image of one).
+TABLE1_MODES = (1, 2)
 
 #: theta samples of the paper protocol (every 15 degrees) and its grid step (mm).
 PROTOCOL_N_THETA = 24
@@ -97,20 +100,31 @@ class Table1:
         return paths
 
 
+def table1_modes(design) -> tuple:
+    """The modes of Table 1 that ``design``'s architecture has: :data:`TABLE1_MODES` (1, 2) for the
+    3-PRR and the 3-RRR, (1,) for the 3-RPR (one working mode)."""
+    have = design.architecture.modes
+    return tuple(m for m in TABLE1_MODES if m in have)
+
+
 def table1(design: Design = PAPER_DESIGN, step: float = PROTOCOL_STEP, exact_step: float = 2.5,
            exact_n_theta: int = 360, progress: bool = False, exact_loci=None) -> Table1:
-    """Compute Table 1 for ``design`` (paper values are given only for the paper's design).
+    """Compute Table 1 for ``design``, any architecture (paper values only for the paper's design).
 
-    ``exact_loci``: an exact :class:`prr3.Loci` of modes 1 and 2 already computed on the
+    The rows are the modes of :func:`table1_modes` (modes 1 and 2, or mode 1 for the 3-RPR)
+    times the matrices A_bar, B, K_bar; the paper column is None unless ``design`` is
+    :data:`prr3.PAPER_DESIGN`.
+
+    ``exact_loci``: an exact :class:`prr3.Loci` of those modes already computed on the
     ``exact_step`` grid (reused, not recomputed).
     """
-    modes = (1, 2)
+    modes = table1_modes(design)
     proto = compute_loci(design, grid=position_grid(design, step=step), modes=modes,
                          n_theta=PROTOCOL_N_THETA, method="grid", progress=progress)
     if exact_loci is not None:
         if exact_loci.design != design or exact_loci.grid.step != float(exact_step) or \
                 not set(modes) <= set(exact_loci.modes) or exact_loci.optimum.method != "exact":
-            raise ValueError("exact_loci must be exact loci of modes 1 and 2 of this design on the exact_step grid")
+            raise ValueError(f"exact_loci must be exact loci of modes {modes} of this design on the exact_step grid")
         exact = exact_loci
     else:
         exact = compute_loci(design, grid=position_grid(design, step=exact_step), modes=modes,
