@@ -133,6 +133,11 @@ def check_parameters(pairs, nbs, arch: str | None = None) -> dict:
         kw.update({k: v for k, v in out.items() if k in kw})
         a.design(**kw)
         return out
+    steps = out.get("scan_grid_steps")
+    if steps is not None and 10.0 not in [float(v) for v in steps.split()]:
+        # notebook 06 compares the scan with the paper protocol, whose grid step is 10 mm
+        raise ValueError(f"parameter scan_grid_steps must include 10 (the paper protocol's grid step, mm) for the "
+                         f"paper's {PAPER_ARCH}, got {steps!r}")
     for name in names():  # every architecture's design the parameters change must be valid
         arch = get(name)
         if set(arch.parameters) & set(out):

@@ -26,3 +26,18 @@ def random_reachable_poses(design, rng, n, mode, spread=120.0):
         if ik.reachable and np.all(np.abs(ik.m) > 0.05 * design.l):
             out.append((x, y, t))
     return np.array(out)
+
+
+def pytest_collection_finish(session):
+    # the 3-RRR chapters (tests/test_reproduce_arch.py) run in a process of their own from here on,
+    # on the core the rest of the suite leaves idle; their test waits for them
+    if any(item.nodeid.startswith("tests/test_reproduce_arch.py::test_the_3rrr_chapters") for item in session.items):
+        from test_reproduce_arch import start_background_run
+        start_background_run()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    import sys
+    mod = sys.modules.get("test_reproduce_arch")
+    if mod is not None:
+        mod.stop_background_run()
