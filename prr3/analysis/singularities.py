@@ -29,7 +29,8 @@ __all__ = [
     "is_serial_singular", "is_parallel_singular", "leg_axes_meeting_point", "serial_scale",
     "orientation_margin", "workspace_margin", "Curves", "workspace_boundary",
     "constant_orientation_boundary", "parallel_singularity_curves",
-    "parallel_singularity_on_line", "first_restricted_position", "arc_start_pose",
+    "parallel_singularity_on_line", "first_restricted_position", "arc_start_pose", "leg_slacks",
+    "serial_clearance", "parallel_singularity_example",
 ]
 
 _BLOCK = 1 << 15  # points per call of the compiled arc table (bounds the scratch memory)
@@ -105,6 +106,19 @@ def is_serial_singular(design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarr
     return ik.reachable & np.any(np.abs(ik.m) <= tol * scale, axis=-1)
 
 
+def serial_clearance(design, x, y, theta, mode) -> np.ndarray:
+    """min_i |m_i| / :func:`serial_scale`, dimensionless, shape S: 0 at a serial singularity, up to 1.
+
+    ``inf`` for an architecture with no serial singularity inside its joint limits (3-RPR),
+    NaN where the pose is not reachable.  Arguments are those of :func:`prr3.inverse_kinematics`.
+    """
+    ik = inverse_kinematics(design, x, y, theta, mode)
+    scale = serial_scale(design)
+    if scale is None:
+        return np.where(ik.reachable, np.inf, np.nan)
+    return np.where(ik.reachable, np.min(np.abs(ik.m), axis=-1) / scale, np.nan)
+
+
 def is_parallel_singular(design, x, y, theta, mode, tol: float = 1e-9) -> np.ndarray:
     """True where the pose is reachable and |det A_bar| <= tol * (product of its row norms)
     (Hadamard ratio, dimensionless), any architecture. Shape S."""
@@ -160,21 +174,31 @@ def orientation_margin(design, x, y, theta) -> np.ndarray:
     at this orientation (each leg's slack is P's distance to a line or a circle).  An
     architecture not described in this module gets min(v - lo, hi - v) in its arc's units.
     """
+    return np.asarray(np.min(leg_slacks(design, x, y, theta), axis=-1))
+
+
+def leg_slacks(design, x, y, theta) -> np.ndarray:
+    """Each leg's slack at poses, shape S + (3,) (leg i in [..., i]): >= 0 iff leg i reaches its C_i.
+
+    The per-leg values whose minimum is :func:`orientation_margin` (same units: 3-PRR l - |h_i|,
+    mm; 3-RPR, 3-RRR the slack of |C_i - A_i| within its range, mm).  The leg with the smallest
+    slack is the one nearest the end of its range: at an arc end, the leg that ends it.
+    """
     x = check_finite("x", x)
     y = check_finite("y", y)
     theta = check_finite("theta", theta)
     x, y, theta = np.broadcast_arrays(x, y, theta)
     kind = _reach_kind(design)
     xf, yf, tf = x.reshape(-1), y.reshape(-1), theta.reshape(-1)
-    out = np.empty(xf.shape)
+    out = np.empty(xf.shape + (3,))
     for a in range(0, xf.size, _BLOCK):
         b = slice(a, a + _BLOCK)
         P = np.stack([xf[b], yf[b]], axis=-1)[..., None, :]
         ang = tf[b][..., None] + PHI
         C = P + design.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)   # (n, 3, 2)
         co = _leg_arcs(design, C[..., 0], C[..., 1], 0.0)
-        out[b] = np.min(_slack(kind, co[..., 0], co[..., 3], co[..., 4]), axis=-1)
-    return out.reshape(x.shape)
+        out[b] = _slack(kind, co[..., 0], co[..., 3], co[..., 4])
+    return out.reshape(x.shape + (3,))
 
 
 def workspace_margin(design, x, y, n_theta: int = 1440) -> np.ndarray:
@@ -286,6 +310,42 @@ def parallel_singularity_on_line(design, theta: float, mode: int, x: float = 0.0
         y = brentq(f, ys[i], ys[i + 1], xtol=1e-12, rtol=1e-15)
         if np.all(np.isfinite(leg_axes_meeting_point(design, float(x), y, float(theta), int(mode)))):
             return float(y)
+    return None
+
+
+#: (theta rad, mode) tried in turn by :func:`parallel_singularity_example` (the modes the
+#: architecture has); the first five are the 3-PRR chapter's
+EXAMPLE_ORIENTATIONS = ((0.0, 2), (math.pi / 3, 2), (0.0, 1), (math.pi / 6, 2), (math.pi / 6, 1),
+                        (math.pi / 4, 1), (math.pi / 2, 1), (-math.pi / 6, 1), (-math.pi / 3, 1))
+
+
+def parallel_singularity_example(design, candidates=EXAMPLE_ORIENTATIONS, xs=(0.0, -0.15, 0.15, -0.3, 0.3),
+                                 min_serial: float = 0.05, n: int = 1201):
+    """A parallel singularity away from the serial ones, found on a vertical line.
+
+    For each (theta, mode) of ``candidates`` (those of a mode the architecture lacks skipped) and
+    each line x = f R (f in ``xs``), :func:`parallel_singularity_on_line`'s root y is kept if
+    the orientation is not singular along the whole line (every sampled reachable pose with
+    Hadamard ratio |det A_bar| / prod of its row norms below 1e-6, as the 3-RPR with similar
+    triangles at theta = 0) and the pose's :func:`serial_clearance` is at least ``min_serial``.
+
+    Returns
+    -------
+    (x, y, theta, mode) : (float mm, float mm, float rad, int), or None if no candidate gives one.
+    """
+    modes = design.architecture.modes
+    for theta, mode in ((float(t), int(m)) for t, m in candidates if m in modes):
+        for f in xs:
+            x = float(f * design.R)
+            y = parallel_singularity_on_line(design, theta, mode, x=x, n=n)
+            if y is None or not serial_clearance(design, x, y, theta, mode) >= min_serial:
+                continue
+            span = design.architecture.extent(design)
+            A_bar = jacobians(design, x, np.linspace(-span, span, int(n)), theta, mode).A_bar
+            with np.errstate(invalid="ignore", divide="ignore"):
+                ratio = np.abs(np.linalg.det(A_bar)) / np.prod(np.linalg.norm(A_bar, axis=-1), axis=-1)
+            if np.nanmax(ratio) > 1e-6:
+                return x, y, theta, mode
     return None
 
 

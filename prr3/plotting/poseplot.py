@@ -134,15 +134,18 @@ def draw_manipulator(ax, design: Design, x: float, y: float, theta: float, mode:
 
 def draw_leg_axes(ax, design: Design, x: float, y: float, theta: float, mode: int,
                   half_length: float | None = None, color="C3", ls=":", lw=1.0):
-    """Draw the three leg axes (the lines through B_i and C_i), extended both ways.
+    """Draw the three leg axes (the lines through C_i along w_i), extended both ways.
+
+    Any architecture: 3-PRR and 3-RRR, the lines B_i C_i; 3-RPR, the lines A_i C_i.
 
     Parameters
     ----------
     ax : matplotlib Axes
-    design : Design
+    design : a prr3 design
     x, y, theta, mode : the pose (mm, mm, rad) and working mode.
     half_length : float, optional
-        How far each line runs on either side of C_i, mm (default 3 (R + r + l)).
+        How far each line runs on either side of C_i, mm (default 3 times the architecture's
+        extent; 3-PRR: 3 (R + r + l)).
 
     Returns
     -------
@@ -153,7 +156,7 @@ def draw_leg_axes(ax, design: Design, x: float, y: float, theta: float, mode: in
     if not bool(ik.reachable):
         return []
     if half_length is None:
-        half_length = 3.0 * (design.R + design.r + design.l)
+        half_length = 3.0 * design.architecture.extent(design)
     lines = []
     for i in range(3):
         u = ik.l_vec[i] / np.linalg.norm(ik.l_vec[i])
