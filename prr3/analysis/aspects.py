@@ -6,7 +6,8 @@ are the manipulator's *aspects*.  A trajectory cannot leave its aspect without
 crossing a parallel singularity, where control is lost (section 2.2).  The
 loci of :func:`prr3.best_over_theta` take the best orientation over every
 reachable theta, whichever side of det A = 0 it lies on; here theta is
-restricted to the side of a reference pose (by default the isotropic pose),
+restricted to the side of a reference pose (by default :func:`reference_pose`: the
+3-PRR's isotropic pose, another architecture's characteristic-length pose of mode 1),
 i.e. to sign(det A) = s.  (This is the union of the aspects of that sign, not
 one connected aspect: for the paper's design the distinction does not arise
 at the grid's resolution, since each position's theta range of one sign is what
@@ -16,10 +17,13 @@ Built on the public API (no new compiled kernel): at every position the
 reachable theta are sampled on ``n_theta`` orientations (:func:`prr3.inverse_conditions`),
 the arc ends of :func:`prr3.reachable_theta_arcs` are added (where the optimum of
 A_bar often is), and the best sample of each matrix is refined by a golden-section
-search over its neighbouring samples, all positions at once.
+search over its neighbouring samples, all positions at once.  With ``maxima="all"`` every
+local maximum of the samples is refined, not only the best one: where 1/kappa has several
+peaks over theta (the 3-RRR) the best sample can sit on a lower peak than the optimum.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -31,19 +35,48 @@ from ..motion.jacobians import inverse_conditions, jacobians
 from ..motion.kinematics import check_mode
 from .orientation import MATRICES, best_over_theta, reachable_theta_arcs
 
-__all__ = ["aspect_sign", "AspectOptimum", "best_over_theta_in_aspect"]
+__all__ = ["reference_pose", "aspect_sign", "AspectOptimum", "best_over_theta_in_aspect"]
 
 _END_INSET = 1e-12   # rad: arc ends are evaluated this far inside the arc (m_i ~ 1e-4 mm there)
 _GOLDEN = 0.6180339887498949
 
 
-def aspect_sign(design: Design, mode: int, x: float = 0.0, y: float = 0.0,
-                theta: float = ISOTROPIC_THETA) -> int:
-    """Sign (+1 or -1) of det A at a reference pose (default: the isotropic pose).
+@functools.lru_cache(maxsize=16)
+def reference_pose(design) -> tuple:
+    """The pose whose sign of det A names the aspect kept by :func:`best_over_theta_in_aspect`.
+
+    Parameters
+    ----------
+    design : a prr3 design (any architecture).
+
+    Returns
+    -------
+    (x, y, theta) : tuple of float
+        mm, mm, rad.  3-PRR: the paper's isotropic pose (0, 0, pi/3), the same in every working
+        mode.  Another architecture: the pose of its characteristic length in working mode 1
+        (:func:`prr3.find_characteristic_length`, a few seconds; cached per design), an isotropic
+        pose where one exists (3-RPR, 3-RRR mode 1: P = O), used for every mode.
+    """
+    if design.architecture.name == "3-PRR":
+        return (0.0, 0.0, ISOTROPIC_THETA)
+    from .characteristic import find_characteristic_length
+    x, y, t = find_characteristic_length(design, design.architecture.modes[0]).pose
+    return (float(x), float(y), float(t))
+
+
+def aspect_sign(design: Design, mode: int, x: float | None = None, y: float | None = None,
+                theta: float | None = None) -> int:
+    """Sign (+1 or -1) of det A at a reference pose in working ``mode``.
+
+    ``x``, ``y`` (mm) and ``theta`` (rad) not given are those of :func:`reference_pose`
+    (3-PRR: the isotropic pose (0, 0, pi/3)).
 
     Raises ValueError if the pose is unreachable or singular (det A = 0).
     """
-    check_mode(mode)
+    check_mode(mode, design)
+    if x is None or y is None or theta is None:
+        x0, y0, t0 = reference_pose(design)
+        x, y, theta = (x0 if x is None else x), (y0 if y is None else y), (t0 if theta is None else theta)
     d = float(jacobians(design, x, y, theta, int(mode)).det_A)
     if not np.isfinite(d) or d == 0.0:
         raise ValueError(f"reference pose (x={x}, y={y}, theta={theta}) of mode {mode} is unreachable or "
@@ -145,32 +178,68 @@ def _golden_max(design, xs, ys, mode, sign, q, lo, hi, iters=32):
     return t, _values(design, xs, ys, t[:, None], mode, sign)[rows, 0, q]
 
 
+def _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb):
+    """Golden-section refinement of every local maximum of the theta samples (the first
+    ``n_theta`` candidates, cyclic) and of every arc midpoint, in both blocks (restricted,
+    unrestricted) and for every matrix; returns ``(vb, tb)`` (shape (2, Nr, 3)) raised to the
+    refined maxima where they are higher."""
+    smp = vv[:, :, :n_theta, :]
+    left, right = np.roll(smp, 1, axis=2), np.roll(smp, -1, axis=2)
+    peak = (smp > 0) & (smp >= left) & (smp > right)
+    mid = (vv[:, :, n_theta:, :] > 0) & (cand_hw[None, :, n_theta:, None] > 0)
+    sel = np.concatenate([peak, mid], axis=2)
+    blk, pos, j, q = np.nonzero(sel)
+    if blk.size == 0:
+        return vb, tb
+    t0, h0 = cand_th[pos, j], cand_hw[pos, j]
+    tr, fr = _golden_max(design, xr[pos], yr[pos], mode, np.where(blk == 0, sgn, 0), q, t0 - h0, t0 + h0)
+    # the largest refined value of each (block, position, matrix)
+    flat = (blk * vb.shape[1] + pos) * 3 + q
+    order = np.lexsort((fr, flat))
+    last = np.r_[flat[order][1:] != flat[order][:-1], True]
+    keep = order[last]
+    vb, tb = vb.copy(), tb.copy()
+    better = fr[keep] > vb[blk[keep], pos[keep], q[keep]]
+    k = keep[better]
+    vb[blk[k], pos[k], q[k]] = fr[k]
+    tb[blk[k], pos[k], q[k]] = tr[k]
+    return vb, tb
+
+
 def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_theta: int = 360,
-                              refine: bool = True) -> AspectOptimum:
+                              refine: bool = True, maxima: str = "best") -> AspectOptimum:
     """Best 1/kappa over the orientations of one sign of det A, at positions (x, y).
 
     Parameters
     ----------
     design : Design
     x, y : array_like       positions of P, mm (broadcast together, shape S).
-    modes : sequence of int working modes 1..8.
+    modes : sequence of int working modes of the design's architecture (3-RPR: 1 only).
     signs : sequence of int, optional
         Sign of det A to keep, per mode (+1 or -1); default: the sign at the
-        isotropic pose of each mode (:func:`aspect_sign`).
+        reference pose in each mode (:func:`aspect_sign`, :func:`reference_pose`).
     n_theta : int           samples of theta on [-pi, pi) (>= 36).
     refine : bool           golden-section refinement of the best sample (else the
                             samples and arc ends only).
+    maxima : {"best", "all"}
+        What is refined: the best candidate of each matrix ("best", the 3-PRR chapter's
+        committed numbers), or every local maximum of the theta samples and every arc
+        midpoint ("all": several times the work, for architectures whose 1/kappa has several
+        peaks over theta); with "all" the unrestricted optimum is also raised to the restricted
+        one where a refinement found the latter higher.
 
     Returns
     -------
     AspectOptimum
     """
-    modes = tuple(int(m) for m in np.atleast_1d(check_mode(modes)).ravel())
+    modes = tuple(int(m) for m in np.atleast_1d(check_mode(modes, design)).ravel())
     if signs is None:
         signs = tuple(aspect_sign(design, m) for m in modes)
     signs = tuple(int(s) for s in signs)
     if len(signs) != len(modes) or any(s not in (-1, 1) for s in signs):
         raise ValueError(f"signs must hold +1 or -1 for each of the {len(modes)} modes, got {signs!r}")
+    if maxima not in ("best", "all"):
+        raise ValueError(f"maxima must be 'best' or 'all', got {maxima!r}")
     n_theta = int(n_theta)
     if n_theta < 36:
         raise ValueError(f"n_theta must be an integer >= 36, got {n_theta!r}")
@@ -203,7 +272,9 @@ def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_
         j = np.argmax(vv, axis=2)
         vb = np.take_along_axis(vv, j[:, :, None, :], axis=2)[:, :, 0, :]
         tb = np.take_along_axis(np.broadcast_to(cand_th, (2,) + cand_th.shape), j, axis=2)
-        if refine:
+        if refine and maxima == "all":
+            vb, tb = _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb)
+        elif refine:
             # every (block, position, matrix) whose best is a sample or an arc midpoint is
             # refined over its neighbourhood; an arc end is kept as it is
             hw = np.take_along_axis(np.broadcast_to(cand_hw, (2,) + cand_hw.shape), j, axis=2)
@@ -216,6 +287,9 @@ def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_
                 better = fr > vb[blk, pos, q]
                 vb[blk[better], pos[better], q[better]] = fr[better]
                 tb[blk[better], pos[better], q[better]] = tr[better]
+        if maxima == "all":   # the unrestricted optimum is at least the restricted one
+            up = vb[0] > vb[1]
+            vb[1] = np.where(up, vb[0], vb[1])
         vb = np.where(vb >= 0, vb, np.nan)
         best[r, k] = vb[0]
         theta[r, k] = np.where(np.isfinite(vb[0]), np.mod(tb[0] + math.pi, 2 * math.pi) - math.pi, np.nan)

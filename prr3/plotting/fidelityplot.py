@@ -21,7 +21,7 @@ __all__ = ["aspects_figure", "edge_peak_figure", "protocol_scan_figure"]
 
 
 def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", levels=LEVELS,
-                   title: str | None = None):
+                   title: str | None = None, clip_regions: bool = False):
     """The aspect-restricted best 1/kappa of ``matrix``, one panel per mode, with the region where
     the unrestricted best lies across det A = 0 hatched.
 
@@ -34,6 +34,10 @@ def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", leve
     aspect_opt : prr3.analysis.aspects.AspectOptimum
     matrix : {"A_bar", "B", "K_bar"}
     levels : labelled level lines.    title : figure title.
+    clip_regions : bool
+        Clip the hatched and grey regions to the workspace boundary too, not only the map
+        (False, the default, draws them on the reachable grid nodes and one ring beyond: the
+        3-PRR chapter's figure).
 
     Returns
     -------
@@ -53,13 +57,15 @@ def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", leve
         cf = ax.contourf(X, Y, Z, levels=np.linspace(0, 1, 21), cmap="viridis", vmin=0, vmax=1)
         cs = ax.contour(X, Y, Z, levels=list(levels), colors="k", linewidths=0.6)
         other = aspect_opt.other_side(matrix, mode).astype(float)
-        ax.contourf(X, Y, np.where(reach, other, np.nan), levels=[0.5, 1.5], colors="none", hatches=["////"])
-        ax.contour(X, Y, np.where(reach, other, 0.0), levels=[0.5], colors="w", linewidths=0.8)
+        regions = [ax.contourf(X, Y, np.where(reach, other, np.nan), levels=[0.5, 1.5], colors="none",
+                               hatches=["////"]),
+                   ax.contour(X, Y, np.where(reach, other, 0.0), levels=[0.5], colors="w", linewidths=0.8)]
         out = reach & ~inside
         if out.any():
-            ax.contourf(X, Y, _extend_one_ring(out.astype(float), reach), levels=[0.5, 1.5], colors=["0.75"])
+            regions.append(ax.contourf(X, Y, _extend_one_ring(out.astype(float), reach), levels=[0.5, 1.5],
+                                       colors=["0.75"]))
         draw_base(ax, design, labels=False, color="w")
-        true_boundary(ax, design, grid, reach, clip=(cf, cs))
+        true_boundary(ax, design, grid, reach, clip=(cf, cs) + (tuple(regions) if clip_regions else ()))
         ax.set_aspect("equal")
         ax.set_xlabel("x (mm)")
         sgn = ">" if aspect_opt.signs[k] > 0 else "<"

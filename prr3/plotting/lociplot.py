@@ -20,10 +20,24 @@ from ..arch.design import Design
 from .labels import upright_clabels
 from .poseplot import draw_base, sign_label
 
-__all__ = ["LEVELS", "true_boundary", "plot_loci", "plot_region", "loci_figure"]
+__all__ = ["LEVELS", "true_boundary", "plot_loci", "plot_region", "loci_figure", "design_title"]
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
+
+
+def design_title(prefix: str, design) -> str:
+    """A figure title naming the design after ``prefix``.
+
+    3-PRR (the paper's chapters): ``"<prefix>, r = 100, R = 200, l = 200 mm"`` on one line.
+    Another architecture: ``"<prefix>"`` and, on a second line, ``"3-RRR: R = 200, r = 100,
+    l1 = 150, l2 = 150 mm"`` (its parameters in order, ``L`` left out), so that the title fits
+    over a single panel.
+    """
+    if design.ARCH == "3-PRR":
+        return f"{prefix}, r = {design.r:g}, R = {design.R:g}, l = {design.l:g} mm"
+    pars = ", ".join(f"{n} = {getattr(design, n):g}" for n in design.parameter_names())
+    return f"{prefix}\n{design.ARCH}: {pars} mm"
 
 
 def _zoom_box(grid, reachable, pad: float = 0.06):
