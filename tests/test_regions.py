@@ -186,3 +186,34 @@ def test_bad_input_of_the_other_entry_points(results):
     with pytest.raises(ValueError, match=r"fraction must be in \[0, 1\]"):
         res.major(2.0)
     assert CELLS_MAX == 60_000_000
+
+
+def test_the_aspect_as_a_connected_region_restricts_the_best_orientation_further():
+    # 3-RPR: the reference pose's region holds only part of its sign's volume; restricted to the
+    # region, the best 1/kappa is never above the sign-restricted one, lower somewhere, and at
+    # least the best of a dense theta sampling filtered by the exact sign and the region's cells
+    from prr3.analysis.aspects import best_over_theta_in_aspect, reference_pose
+    d = prr3.RPRDesign()
+    reg = prr3.aspect_regions(d, 1, step=20.0, n_theta=72, reference=reference_pose(d))
+    c = reg.comparison()
+    assert c["relative_difference"] > 0.1
+    g = prr3.position_grid(d, step=20.0)
+    X, Y = g.mesh()
+    by_region = best_over_theta_in_aspect(d, X, Y, modes=(1,), n_theta=360, maxima="all", regions=[reg])
+    by_sign = best_over_theta_in_aspect(d, X, Y, modes=(1,), n_theta=360, maxima="all")
+    a, b = by_region.value("A_bar", 1), by_sign.value("A_bar", 1)
+    both = np.isfinite(a) & np.isfinite(b)
+    assert np.all(a[both] <= b[both] + 1e-12)
+    assert np.sum(a[both] < b[both] - 1e-3) > 5
+    th = np.linspace(-np.pi, np.pi, 2881)[:-1]
+    for j, i in list(zip(*np.nonzero(both & (a < b - 1e-3))))[:5]:
+        x, y = X[j, i], Y[j, i]
+        J = prr3.jacobians(d, x, y, th, 1)
+        keep = J.ik.reachable & (np.sign(J.det_A) == by_region.signs[0])
+        lab = np.asarray(reg.region_at(x, y, th))
+        keep &= ~((lab >= 0) & (lab != reg.reference_region) & (reg.signs[np.maximum(lab, 0)] == reg.reference_sign))
+        s = np.linalg.svd(J.A_bar[keep], compute_uv=False)
+        dense = float(np.max(s[:, -1] / s[:, 0]))
+        # the region is resolved to its cells (5 deg here): a peak between the last sample whose
+        # nearest cell is in the region and an arc end can be missed (4 of 275 positions, by up to 1.3e-3)
+        assert a[j, i] >= dense - 2e-3 and a[j, i] <= b[j, i]

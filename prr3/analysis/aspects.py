@@ -142,18 +142,32 @@ def _arc_candidates(design: Design, xs, ys):
     return th, hw
 
 
-def _values(design, xs, ys, th, mode, sign):
+def _outside(region, xs, ys, th):
+    """Poses (xs[:, None], ys[:, None], th) whose nearest cell of ``region`` (an AspectRegions)
+    lies in another region of the reference's sign: what the connected aspect leaves out of
+    "same sign of det A" (bool)."""
+    if region is None:
+        return np.zeros(np.broadcast_shapes(xs[:, None].shape, np.shape(th)), dtype=bool)
+    lab = np.asarray(region.region_at(xs[:, None], ys[:, None], np.where(np.isfinite(th), th, 0.0)))
+    other = (lab >= 0) & (lab != region.reference_region)
+    return other & (region.signs[np.where(lab >= 0, lab, 0)] == region.reference_sign)
+
+
+def _values(design, xs, ys, th, mode, sign, region=None):
     """1/kappa (N, M, 3) at (xs[:, None], ys[:, None], th); -1 where unreachable or where
-    det A has not the sign ``sign`` (scalar or shape (N,); 0 allows both signs)."""
+    det A has not the sign ``sign`` (scalar or shape (N,); 0 allows both signs), or, with
+    ``region`` (an AspectRegions), where a restricted pose (sign != 0) lies in another region."""
     ok_th = np.isfinite(th)
     c = inverse_conditions(design, xs[:, None], ys[:, None], np.where(ok_th, th, 0.0), mode)
     v = np.stack([c.A_bar, c.B, c.K_bar], axis=-1)
     sign = np.broadcast_to(np.asarray(sign), xs.shape)[:, None]
     good = c.reachable & ok_th & ((sign == 0) | (np.sign(c.det_A) == sign))
+    if region is not None:
+        good &= (sign == 0) | ~_outside(region, xs, ys, th)
     return np.where(good[..., None], np.nan_to_num(v, nan=-1.0), -1.0)
 
 
-def _golden_max(design, xs, ys, mode, sign, q, lo, hi, iters=32):
+def _golden_max(design, xs, ys, mode, sign, q, lo, hi, iters=32, region=None):
     """Vectorised golden-section maximisation over [lo, hi] of the 1/kappa of matrix q[n]
     at position n (all arrays of shape (N,)).
 
@@ -170,15 +184,15 @@ def _golden_max(design, xs, ys, mode, sign, q, lo, hi, iters=32):
     for _ in range(iters):
         c = b - _GOLDEN * (b - a)
         d = a + _GOLDEN * (b - a)
-        f = _values(design, x2, y2, np.concatenate([c, d])[:, None], mode, s2)[r2, 0, q2]
+        f = _values(design, x2, y2, np.concatenate([c, d])[:, None], mode, s2, region)[r2, 0, q2]
         left = f[:xs.size] >= f[xs.size:]      # a maximum lies in [a, d]
         b = np.where(left, d, b)
         a = np.where(left, a, c)
     t = 0.5 * (a + b)
-    return t, _values(design, xs, ys, t[:, None], mode, sign)[rows, 0, q]
+    return t, _values(design, xs, ys, t[:, None], mode, sign, region)[rows, 0, q]
 
 
-def _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb):
+def _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb, region=None):
     """Golden-section refinement of every local maximum of the theta samples (the first
     ``n_theta`` candidates, cyclic) and of every arc midpoint, in both blocks (restricted,
     unrestricted) and for every matrix; returns ``(vb, tb)`` (shape (2, Nr, 3)) raised to the
@@ -192,7 +206,8 @@ def _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb
     if blk.size == 0:
         return vb, tb
     t0, h0 = cand_th[pos, j], cand_hw[pos, j]
-    tr, fr = _golden_max(design, xr[pos], yr[pos], mode, np.where(blk == 0, sgn, 0), q, t0 - h0, t0 + h0)
+    tr, fr = _golden_max(design, xr[pos], yr[pos], mode, np.where(blk == 0, sgn, 0), q, t0 - h0, t0 + h0,
+                         region=region)
     # the largest refined value of each (block, position, matrix)
     flat = (blk * vb.shape[1] + pos) * 3 + q
     order = np.lexsort((fr, flat))
@@ -207,7 +222,7 @@ def _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb
 
 
 def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_theta: int = 360,
-                              refine: bool = True, maxima: str = "best") -> AspectOptimum:
+                              refine: bool = True, maxima: str = "best", regions=None) -> AspectOptimum:
     """Best 1/kappa over the orientations of one sign of det A, at positions (x, y).
 
     Parameters
@@ -227,12 +242,32 @@ def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_
         midpoint ("all": several times the work, for architectures whose 1/kappa has several
         peaks over theta); with "all" the unrestricted optimum is also raised to the restricted
         one where a refinement found the latter higher.
+    regions : sequence of AspectRegions, optional
+        Per mode, the aspects as connected regions (:func:`prr3.aspect_regions` of that mode,
+        whose reference names the aspect): the restriction is then to the reference's
+        connected region, not to every orientation of its sign.  A pose of the right sign
+        (tested exactly) counts as outside it when its nearest cell lies in another region of
+        that sign; a pose whose nearest cell is not regular, or of the other sign, is kept, so
+        the restriction is resolved to the regions' grid (a peak between the last sample in the
+        region and an arc end can be missed: 4 of 275 positions of the 3-RPR, by up to 1.3e-3,
+        with 20 mm x 5 deg cells and 360 samples, against 2880 samples).  ``signs`` then default to the
+        regions' reference signs.
 
     Returns
     -------
     AspectOptimum
     """
     modes = tuple(int(m) for m in np.atleast_1d(check_mode(modes, design)).ravel())
+    if regions is not None:
+        regions = tuple(regions)
+        if len(regions) != len(modes) or any(getattr(g, "mode", None) != m or g.arch != design.architecture.name
+                                             for g, m in zip(regions, modes)):
+            raise ValueError(f"regions must hold one AspectRegions of this {design.architecture.name} for each "
+                             f"mode {modes}, in order")
+        if any(g.reference_region is None for g in regions):
+            raise ValueError("regions: a reference pose is not in a regular cell, it names no aspect")
+        if signs is None:
+            signs = tuple(int(g.reference_sign) for g in regions)
     if signs is None:
         signs = tuple(aspect_sign(design, m) for m in modes)
     signs = tuple(int(s) for s in signs)
@@ -266,14 +301,15 @@ def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_
         c = inverse_conditions(design, xr[:, None], yr[:, None], np.where(ok_th, cand_th, 0.0), mode)
         v = np.where((c.reachable & ok_th)[..., None],
                      np.nan_to_num(np.stack([c.A_bar, c.B, c.K_bar], axis=-1), nan=-1.0), -1.0)
-        same = (np.sign(c.det_A) == sgn)[..., None]
+        region = None if regions is None else regions[k]
+        same = ((np.sign(c.det_A) == sgn) & ~_outside(region, xr, yr, cand_th))[..., None]
         # restricted (row block 0) and unrestricted (row block 1) best candidates, (2, Nr, 3)
         vv = np.stack([np.where(same, v, -1.0), v])
         j = np.argmax(vv, axis=2)
         vb = np.take_along_axis(vv, j[:, :, None, :], axis=2)[:, :, 0, :]
         tb = np.take_along_axis(np.broadcast_to(cand_th, (2,) + cand_th.shape), j, axis=2)
         if refine and maxima == "all":
-            vb, tb = _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb)
+            vb, tb = _refine_all(design, xr, yr, mode, sgn, vv, cand_th, cand_hw, n_theta, vb, tb, region)
         elif refine:
             # every (block, position, matrix) whose best is a sample or an arc midpoint is
             # refined over its neighbourhood; an arc end is kept as it is
@@ -283,7 +319,7 @@ def best_over_theta_in_aspect(design: Design, x, y, modes=(1, 2), signs=None, n_
             if blk.size:
                 t0, h0 = tb[blk, pos, q], hw[blk, pos, q]
                 sgn_rows = np.where(blk == 0, sgn, 0)
-                tr, fr = _golden_max(design, xr[pos], yr[pos], mode, sgn_rows, q, t0 - h0, t0 + h0)
+                tr, fr = _golden_max(design, xr[pos], yr[pos], mode, sgn_rows, q, t0 - h0, t0 + h0, region=region)
                 better = fr > vb[blk, pos, q]
                 vb[blk[better], pos[better], q[better]] = fr[better]
                 tb[blk[better], pos[better], q[better]] = tr[better]
