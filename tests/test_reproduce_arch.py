@@ -72,8 +72,10 @@ def test_the_3rrr_chapters_write_every_figure_and_table():
         text = "".join("".join(o.get("text", "")) for c in cells if c["cell_type"] == "code" for o in c["outputs"])
         assert not any(o.get("output_type") == "error" for c in cells if c["cell_type"] == "code" for o in c["outputs"])
         assert "RRRDesign" in text or "3-RRR" in text, nb.name
-    table = (out / "run" / "figures" / "table1.csv").read_text()
-    assert "3-PRR" not in table or "3-RRR" in table
+    md = (out / "run" / "figures" / "table1.md").read_text()
+    assert "design: 3-RRR, R = 200, r = 100, l1 = 150, l2 = 150" in md
+    rows = [r for r in md.splitlines() if r.startswith("| 1 |") or r.startswith("| 2 |")]
+    assert len(rows) == 6 and all(r.split("|")[3].strip() == "" for r in rows)  # six entries, no paper values
 
 
 @pytest.mark.parametrize("args, match", [

@@ -77,6 +77,11 @@ class Table1:
         lines.append(f"paper protocol: theta every {360 / self.protocol_n_theta:g} deg, {self.protocol_step:g} mm grid; "
                      f"exact: exact optimum over theta ({self.exact_n_theta} coarse samples, refined), "
                      f"{self.exact_step:g} mm grid; both average over positions reachable with some theta.")
+        if self.design != PAPER_DESIGN:  # the paper's file is as the paper's table; another names its design
+            d = self.design
+            lines.append(f"design: {d.architecture.name}, " + ", ".join(f"{n} = {getattr(d, n):g}" for n in
+                                                                       type(d).parameter_names())
+                         + f", L = {d.L:.6g} mm; no paper values (the paper's Table 1 is its 3-PRR design's).")
         return "\n".join(lines) + "\n"
 
     def write(self, out_dir, stem: str = "table1") -> list:
