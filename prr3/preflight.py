@@ -61,10 +61,10 @@ DESIGN_DEFAULTS = {"R": 200.0, "r": 100.0, "l": 200.0, "L": None}
 GRID_DEFAULTS = {"step": 5.0, "exact_step": 2.5, "n_theta": 360}
 
 
-def notebooks(only=None, arch: str = PAPER_ARCH) -> list:
-    """The notebooks of the paper, in order (``notebooks/NN_*.ipynb``); for another architecture
-    than the paper's, the chapters only (:data:`CHAPTERS`)."""
-    nbs = sorted(p for p in NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb"))
+def notebooks(only=None, arch: str = PAPER_ARCH, folder=None) -> list:
+    """The notebooks of the paper, in order (``notebooks/NN_*.ipynb``, or those of ``folder``); for
+    another architecture than the paper's, the chapters only (:data:`CHAPTERS`)."""
+    nbs = sorted(p for p in Path(NOTEBOOK_DIR if folder is None else folder).glob("[0-9][0-9]_*.ipynb"))
     if arch != PAPER_ARCH:
         every = nbs
         nbs = [p for p in nbs if p.stem[:2] in CHAPTERS]

@@ -82,7 +82,7 @@ def reproduce(out=None, parameters=(), only=None, log=sys.stderr, arch: str = PA
 
     from .arch import get
     arch = get(arch).name
-    nbs = notebooks(only, arch)
+    nbs = notebooks(only, arch, folder=NOTEBOOK_DIR)
     if not nbs:
         raise ValueError(f"no notebooks found in {NOTEBOOK_DIR}")
     if parameters and out is None:

@@ -274,13 +274,24 @@ def test_loci_ctrl_c_during_the_computation_stops_at_once(tmp_path):
     # about 30 s of work on 2 cores; computed in blocks of ~0.25 s, so a signal is acted on at once
     p = Proc("loci", "--n", 1001, "--n-theta", 720, "--out", out)
     p.wait_for(lambda: "loci [" in p.stderr, what="the progress bar")
-    t0 = time.monotonic()
+    at_signal = _progress(p.stderr)
     p.signal(signal.SIGINT)
-    assert p.finish(timeout=20) == 130
-    stopped = time.monotonic() - t0
-    assert stopped < 10, f"took {stopped:.1f} s to stop"  # generous: the whole run takes ~30 s
+    assert p.finish(timeout=120) == 130
+    # "at once" measured in work, not seconds (a busy machine slows both alike): after the signal the
+    # command finishes the block it is in; ten blocks (5 % of the run) leave room for lines not yet read
+    from prr3 import checks
+    from prr3.cli.loci import LOCI_BLOCK_SECONDS
+    rows = max(1, int(LOCI_BLOCK_SECONDS / checks.grid_cost(1001, 720, 2, "exact").seconds))
+    block = 100.0 * rows / 1001  # percent of the run a block is (0.5 %)
+    assert _progress(p.stderr) - at_signal <= 10 * block + 0.1, p.stderr[-500:]
     assert "interrupted" in p.stderr.strip().splitlines()[-1]
     assert list(tmp_path.iterdir()) == []
+
+
+def _progress(text) -> float:
+    """The last percentage a progress bar printed, 0 if none."""
+    found = re.findall(r"(\d+(?:\.\d+)?)%", text)
+    return float(found[-1]) if found else 0.0
 
 
 def test_table1_sigterm_during_the_computation_kills_its_worker(tmp_path):

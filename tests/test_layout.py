@@ -27,7 +27,7 @@ ROOT = PKG.parent
 
 LAYERS = ["arch", "engine", "motion", "analysis", "atlas", "plotting", "article", "explore", "cli"]
 RANK = {"arch": 1, "engine": 2, "motion": 3, "analysis": 4, "atlas": 5, "plotting": 6,
-        "article": 7, "explore": 7, "reproduce": 7, "preflight": 7, "cli": 8}
+        "article": 7, "explore": 7, "reproduce": 7, "preflight": 6.5, "cli": 8}
 ROOT_UTILITIES = {"checks", "errors", "files", "checkout", "nbclean", "_version", "_moved"}
 
 #: every name ``import prr3`` offered before the layout in layers (it must keep them all)

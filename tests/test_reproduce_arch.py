@@ -69,7 +69,8 @@ def test_the_3rrr_chapters_write_every_figure_and_table():
     assert expected <= written, sorted(expected - written)
     for nb in sorted((out / "run").glob("0[1-6]_*.ipynb")):
         cells = json.loads(nb.read_text())["cells"]
-        text = "".join("".join(o.get("text", "")) for c in cells if c["cell_type"] == "code" for o in c["outputs"])
+        text = "".join("".join(o.get("text", "")) + "".join(o.get("data", {}).get("text/plain", ""))
+                       for c in cells if c["cell_type"] == "code" for o in c["outputs"])
         assert not any(o.get("output_type") == "error" for c in cells if c["cell_type"] == "code" for o in c["outputs"])
         assert "RRRDesign" in text or "3-RRR" in text, nb.name
     md = (out / "run" / "figures" / "table1.md").read_text()

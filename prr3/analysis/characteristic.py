@@ -380,9 +380,17 @@ def with_design_length(design):
     """``design`` with ``L`` its characteristic length in :data:`REFERENCE_MODE` (:func:`design_length`).
 
     A design whose reference mode reaches no pose (an empty workspace: every index is then
-    undefined) keeps the bound sqrt(2) r.
+    undefined), or whose length would lie outside the lengths a design accepts (a min-kappa L
+    beyond ``checks.LENGTH_MAX`` for a platform of tens of metres), keeps the bound sqrt(2) r.
     """
+    bound = design.replace()  # L derived from r: sqrt(2) r, unchecked like any derived length
     try:
-        return design.replace(L=design_length(design).L)
+        L = design_length(design).L
     except NoCharacteristicLength:
-        return design.replace(L=math.sqrt(2.0) * design.r)
+        return bound
+    if L == bound.L:
+        return bound
+    try:
+        return design.replace(L=L)
+    except ValueError:
+        return bound
