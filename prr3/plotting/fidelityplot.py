@@ -21,11 +21,11 @@ __all__ = ["aspects_figure", "edge_peak_figure", "protocol_scan_figure"]
 
 
 def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", levels=LEVELS,
-                   title: str | None = None, clip_regions: bool = False):
+                   title: str | None = None, clip_regions: bool = True):
     """The aspect-restricted best 1/kappa of ``matrix``, one panel per mode, with the region where
     the unrestricted best lies across det A = 0 hatched.
 
-    Positions the aspect cannot reach at all are grey.
+    Positions the aspect cannot reach at all are grey; a legend under the panels says so.
 
     Parameters
     ----------
@@ -36,8 +36,8 @@ def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", leve
     levels : labelled level lines.    title : figure title.
     clip_regions : bool
         Clip the hatched and grey regions to the workspace boundary too, not only the map
-        (False, the default, draws them on the reachable grid nodes and one ring beyond: the
-        3-PRR chapter's figure).
+        (the default; False draws them on the reachable grid nodes and one ring beyond, which
+        spills past the boundary).
 
     Returns
     -------
@@ -78,6 +78,11 @@ def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", leve
     names = {"A_bar": "$\\bar{\\mathbf{A}}$", "B": "$\\mathbf{B}$", "K_bar": "$\\bar{\\mathbf{K}}$"}
     fig.colorbar(cf, ax=list(axes), shrink=0.85, label=f"best $1/\\kappa$({names[matrix]}) in the aspect",
                  ticks=np.linspace(0, 1, 6))
+    from matplotlib.patches import Patch
+    fig.legend(handles=[Patch(facecolor="none", edgecolor="k", hatch="////", lw=0.0),
+                        Patch(facecolor="0.75", edgecolor="none")],
+               labels=["the unrestricted best lies across det A = 0", "positions the aspect does not reach"],
+               loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     if title is not None:
         fig.suptitle(title, fontsize=9)
     return fig, axes
