@@ -23,7 +23,6 @@ peaks over theta (the 3-RRR) the best sample can sit on a lower peak than the op
 """
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -41,7 +40,6 @@ _END_INSET = 1e-12   # rad: arc ends are evaluated this far inside the arc (m_i 
 _GOLDEN = 0.6180339887498949
 
 
-@functools.lru_cache(maxsize=16)
 def reference_pose(design) -> tuple:
     """The pose whose sign of det A names the aspect kept by :func:`best_over_theta_in_aspect`.
 
@@ -54,13 +52,13 @@ def reference_pose(design) -> tuple:
     (x, y, theta) : tuple of float
         mm, mm, rad.  3-PRR: the paper's isotropic pose (0, 0, pi/3), the same in every working
         mode.  Another architecture: the pose of its characteristic length in working mode 1
-        (:func:`prr3.find_characteristic_length`, a few seconds; cached per design), an isotropic
+        (:func:`prr3.analysis.characteristic.design_length`, remembered per design), an isotropic
         pose where one exists (3-RPR, 3-RRR mode 1: P = O), used for every mode.
     """
     if design.architecture.name == "3-PRR":
         return (0.0, 0.0, ISOTROPIC_THETA)
-    from .characteristic import find_characteristic_length
-    x, y, t = find_characteristic_length(design, design.architecture.modes[0]).pose
+    from .characteristic import design_length
+    x, y, t = design_length(design).pose
     return (float(x), float(y), float(t))
 
 
