@@ -304,9 +304,11 @@ def test_docs_are_appendices_and_every_link_to_them_points_there(article):
         assert f'href="#{anchor}"' in toc
     # docs/paper-notes.md first (Appendix A), then docs/bibliography.md
     assert text.index('id="appendix-paper-notes"') < text.index('id="appendix-bibliography"')
-    # no link of the page leads off it except to the web: nothing relative, no file of this machine
+    # no link of the page leads off it except to the web (or to a figure's own picture, a file of the
+    # site): nothing else relative, no file of this machine
     hrefs = re.findall(r'<a\b[^>]*\bhref="([^"]*)"', text)
-    assert [h for h in hrefs if not re.match(r"^(#|https?://|mailto:)", h)] == []
+    pictures = {f.src for f in article.figures}
+    assert [h for h in hrefs if not re.match(r"^(#|https?://|mailto:)", h) and h not in pictures] == []
     assert "file:" not in text and str(ROOT) not in text
     # the README's replication summary links both documents: each link now points at its appendix
     summary = re.search(r'<section id="replication-summary">(.*?)</section>', text, re.S).group(1)
@@ -339,7 +341,8 @@ def test_links_to_the_docs_on_a_small_article(tmp_path):
     text = art.index.read_text(encoding="utf-8")
     assert re.search(r'<h2 class="appendix-title" id="appendix-notes-title">Appendix A\. Notes on <em>it</em></h2>', text)
     assert '<h2 class="appendix-title" id="appendix-other-title">Appendix B. Other things</h2>' in text
-    assert "<h3>Part one</h3>" in text and text.count('<div class="equation">') == 1
+    assert re.search(r'<h3 id="sec-part-one">Part one<a class="anchor" href="#sec-part-one"[^>]*></a></h3>', text)
+    assert text.count('<div class="equation">') == 1
     for link in ('<a href="#appendix-notes" class="xref">the notes</a>',   # README -> docs/notes.md
                  '<a href="#appendix-other" class="xref">other</a>',       # notebook -> ../docs/other.md
                  '<a href="#appendix-other" class="xref">the other</a>',   # notes.md -> other.md#part
@@ -491,8 +494,9 @@ def test_article_in_headless_chromium(article, loaded, tmp_path):
         assert height > 100 and title.strip(), (name, height, title)
     # following a link scrolls to its target
     pg.click(f'nav#contents a[href="#{article.chapters[-1].anchor}"]')
+    # (the title lands just below the bar at the top of the window: its scroll-margin-top)
     pg.wait_for_function(f"Math.abs(document.getElementById('{article.chapters[-1].anchor}')"
-                         ".getBoundingClientRect().top) < 5")
+                         ".getBoundingClientRect().top - 51) < 10")
     shot = pg.screenshot()
     (tmp_path / "chapter.png").write_bytes(shot)
     colours = len(Image.open(io.BytesIO(shot)).convert("RGB").resize((120, 90)).getcolors(1 << 16) or ())

@@ -18,7 +18,7 @@ import html
 import re
 from pathlib import Path
 
-from .xref import Refs, linkify, math_html
+from .xref import Refs, linkify, math_html, plain_text
 
 __all__ = ["markdown_parser", "Renderer"]
 
@@ -52,12 +52,33 @@ class Renderer:
         self.root = Path(root) if root is not None else None
         self.base = None
         r = self.md.renderer
-        r.rules["math_inline"] = lambda tokens, idx, options, env: math_html(tokens[idx].content, False, refs)
+        # an inline formula in a box of its own, which a phone's narrow column can scroll (see the CSS)
+        r.rules["math_inline"] = lambda tokens, idx, options, env: (
+            f'<span class="imath">{math_html(tokens[idx].content, False, refs)}</span>')
         r.rules["math_inline_double"] = lambda tokens, idx, options, env: math_html(tokens[idx].content, True, refs)
         r.rules["math_block"] = self._math_block
         r.rules["math_block_label"] = self._math_block
         r.rules["text"] = self._text
         r.rules["code_inline"] = self._code_inline
+        r.rules["heading_close"] = self._heading_close
+        self._heading_ids = set()
+
+    def _heading_id(self, text: str) -> str:
+        """A new id for a heading: ``sec-`` and its words (``-2``, ``-3``... when taken)."""
+        base = "sec-" + (re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")[:60].strip("-") or "x")
+        anchor, k = base, 1
+        while anchor in self._heading_ids:
+            k += 1
+            anchor = f"{base}-{k}"
+        self._heading_ids.add(anchor)
+        return anchor
+
+    def _heading_close(self, tokens, idx, options, env):
+        # every heading is an anchor one can link to: its link is empty text drawn by the CSS
+        # (::before), so that the heading's text, and the PDF's bookmark made from it, stay its own
+        anchor = tokens[idx - 2].attrGet("id") if idx >= 2 and tokens[idx - 2].type == "heading_open" else None
+        link = f'<a class="anchor" href="#{anchor}" aria-label="link to this section"></a>' if anchor else ""
+        return f"{link}</{tokens[idx].tag}>\n"
 
     def _text(self, tokens, idx, options, env):
         t = tokens[idx]
@@ -67,10 +88,21 @@ class Renderer:
 
     def _code_inline(self, tokens, idx, options, env):
         t = tokens[idx]
-        code = f"<code>{html.escape(t.content)}</code>"
         depth = sum((x.type == "link_open") - (x.type == "link_close") for x in tokens[:idx])
+        shown = self._shown_as(t.content.strip())
+        if shown is not None:
+            # a figure's or table's file named in the prose is cited by its number in the article
+            anchor, label = shown
+            return f'<a class="xref" href="#{anchor}">{html.escape(label)}</a>' if not depth else html.escape(label)
+        code = f"<code>{html.escape(t.content)}</code>"
         anchor = self._doc_anchor(self.root, t.content.strip()) if self.root is not None and not depth else None
         return f'<a class="xref" href="#{anchor}">{code}</a>' if anchor else code
+
+    def _shown_as(self, name: str):
+        """``(anchor, "Figure S7")`` when ``name`` is the file of a numbered figure or table
+        (``fig_x``, ``fig_x.png``, ``figures/table1.csv``), else None."""
+        stem = re.sub(r"\.(png|pdf|svg|csv|md)$", "", name.removeprefix("figures/"))
+        return self.refs.stems.get(stem)
 
     def _doc_anchor(self, base, target: str):
         """The appendix anchor of the document ``target`` names from ``base``, or None."""
@@ -124,6 +156,8 @@ class Renderer:
             if t.type == "inline" and i > 0 and tokens[i - 1].type == "heading_open":
                 for c in t.children or ():
                     c.meta["plain"] = True
+                if not tokens[i - 1].attrGet("id"):
+                    tokens[i - 1].attrSet("id", self._heading_id(plain_text(t.children)))
         return self.md.renderer.render(tokens, self.md.options, {})
 
     def inline(self, text: str) -> str:

@@ -3,7 +3,9 @@
 :func:`chapters` lists the notebooks ``NN_*.ipynb`` in order, each a :class:`Chapter`
 titled by its first ``#`` heading; :func:`render_chapter` renders one notebook's cells
 (its Markdown through :mod:`prr3.article.markdown`; its code folded away under "Code",
-highlighted; its printed outputs, numbered figures and placed tables).
+highlighted; its printed outputs, a Markdown table among them as a table, numbered figures and
+placed tables).  A code cell tagged ``remove-output`` (:data:`HIDE_OUTPUT_TAG`) shows no output in
+the article: its log lines stay in the notebook.
 """
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ from ..nbclean import WIDGET_VIEW
 from .markdown import Renderer
 from .xref import Refs, plain_text
 
-__all__ = ["Chapter", "chapters", "read_notebook", "render_chapter"]
+__all__ = ["Chapter", "HIDE_OUTPUT_TAG", "chapters", "read_notebook", "render_chapter"]
 
 
 @dataclass(frozen=True)
@@ -108,30 +110,62 @@ def render_chapter(plan, rend, render_table) -> str:
                     break
             parts.append(rend.render(toks))
         elif cell.cell_type == "code":
-            parts.append(_code_cell(cell, ci, plan))
+            parts.append(_code_cell(cell, ci, plan, rend))
             parts += [render_table(stem) for stem in plan.tables.get(ci, [])]
-    parts.append("</section>")
+    parts.append('<p class="back"><a href="#contents">↑ Back to the contents</a></p></section>')
     return "\n".join(parts)
 
 
-def _code_cell(cell, ci, plan) -> str:
+#: a code cell tagged so keeps its outputs in the notebook but shows none in the article (the name
+#: Jupyter Book gives the same tag): a log line, a design's repr, a table the article shows elsewhere
+HIDE_OUTPUT_TAG = "remove-output"
+
+_PIPE_RULE = re.compile(r"^\s*\|(\s*:?-+:?\s*\|)+\s*$")
+
+
+def _printed_html(text: str, rend) -> str:
+    """Printed text as HTML: a Markdown pipe table in it as a table, the other lines preformatted."""
+    lines, parts, i = text.rstrip().split("\n"), [], 0
+    while i < len(lines):
+        j = i
+        while j < len(lines) and lines[j].lstrip().startswith("|"):
+            j += 1
+        if j - i >= 2 and _PIPE_RULE.match(lines[i + 1]):
+            table = rend.render(rend.parse("\n".join(lines[i:j])))
+            parts.append(f'<div class="output table-output">{table}</div>')
+            i = j
+            continue
+        j = max(j, i + 1)
+        while j < len(lines) and not lines[j].lstrip().startswith("|"):
+            j += 1
+        block = "\n".join(lines[i:j]).strip("\n")
+        if block.strip():
+            parts.append(f'<pre class="output">{html.escape(block)}</pre>')
+        i = j
+    return "\n".join(parts)
+
+
+def _code_cell(cell, ci, plan, rend) -> str:
     tags = cell.get("metadata", {}).get("tags", [])
     summary = "Parameters" if "parameters" in tags else "Code"
     parts = []
     if cell.source.strip():
         parts.append(f'<details class="code"><summary>{summary}</summary><pre>{_highlight(cell.source)}</pre>'
                      "</details>")
-    for oi, o in enumerate(cell.get("outputs", [])):
+    for oi, o in enumerate(cell.get("outputs", []) if HIDE_OUTPUT_TAG not in tags else ()):
         kind = o.get("output_type")
         if (ci, oi) in plan.images:
             f = plan.images[ci, oi]
             alt = re.sub(r"<[^>]+>", "", f.caption_html)
-            parts.append(f'<figure id="{f.anchor}" class="figure"><img src="{html.escape(f.src)}" '
-                         f'alt="{html.escape(alt)}"><figcaption><b>Figure {f.label}.</b> {f.caption_html}'
-                         "</figcaption></figure>")
+            # the picture is a link to its own file: a click opens it full size (a wide multi-panel
+            # figure is shown at the column's width)
+            src = html.escape(f.src)
+            parts.append(f'<figure id="{f.anchor}" class="figure"><a class="zoom" href="{src}" '
+                         f'title="open Figure {f.label} full size"><img src="{src}" alt="{html.escape(alt)}"></a>'
+                         f"<figcaption><b>Figure {f.label}.</b> {f.caption_html}</figcaption></figure>")
         elif kind == "stream":
             if o.get("name") == "stdout" and o.get("text", "").strip():
-                parts.append(f'<pre class="output">{html.escape(o["text"].rstrip())}</pre>')
+                parts.append(_printed_html(o["text"], rend))
         elif kind in ("execute_result", "display_data"):
             data = o.get("data", {})
             if _is_widget(o):
@@ -139,6 +173,8 @@ def _code_cell(cell, ci, plan) -> str:
                              "browser (or run the notebook in JupyterLab, <code>make lab</code>).</p>")
             elif "text/html" in data and "<script" not in data["text/html"].lower():
                 parts.append(f'<div class="output">{data["text/html"]}</div>')
+            elif "text/markdown" in data:
+                parts.append(f'<div class="output">{rend.render(rend.parse(data["text/markdown"]))}</div>')
             elif "text/plain" in data:
                 parts.append(f'<pre class="output">{html.escape(data["text/plain"].rstrip())}</pre>')
         elif kind == "error":

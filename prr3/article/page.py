@@ -24,7 +24,7 @@ from ..checkout import ROOT
 from .readme import readme_section
 
 __all__ = ["TITLE", "RUNNING_TITLE", "AUTHORS", "Appendix", "appendices", "appendix_html", "front_matter",
-           "bibliography_html", "build_note", "page_html"]
+           "navigation", "bibliography_html", "build_note", "page_html"]
 
 TITLE = "The Isoconditioning Loci of Planar Three-DOF Parallel Manipulators"
 #: The printed pages' running title (top margin of every page but the first).
@@ -48,8 +48,14 @@ ADDS = (
     "Slips in the paper found and corrected, with both numbers side by side.",
     "The best conditioning over the orientation computed exactly (reachable arcs of θ in closed form, "
     "arc ends included), next to a sampling protocol that reproduces the paper's Table 1.",
-    "A live explorer: <code>make app</code> serves sliders for the design, the working mode and the pose "
-    "in the browser.",
+    "The method run on three architectures, the paper's 3-PRR, a 3-RPR and a 3-RRR, each with its own "
+    "characteristic length, singularities, isotropy, symmetries and aspects (chapter 8).",
+    "A design atlas: the global indices over a grid of designs, computed in parallel with Dask, with "
+    "error bars from grid refinement before two designs are ranked (chapter 9).",
+    "Every assembly mode of a joint vector (up to six real solutions of the direct kinematics) and the "
+    "best working mode along a path (chapter 10).",
+    "A live explorer: <code>make app</code> serves, in the browser, a menu for the architecture and "
+    "sliders for the design, the working mode and the pose.",
 )
 
 
@@ -123,14 +129,10 @@ def front_matter(rend, refs, chaps, rows, readme, extra_tables, apps=()) -> str:
             '<p class="subtitle">A reproducible article, built from the executed notebooks of '
             "<code>prr3</code></p></header>",
             '<section id="introduction">', rend.render(rend.parse(intro)),
-            "<h2>What this reproduction adds</h2><ul>" + "".join(f"<li>{a}</li>" for a in ADDS) + "</ul>",
+            "<h2>What this reproduction adds</h2><ul>" + "".join(f"<li>{_chapter_links(a, refs)}</li>" for a in ADDS)
+            + "</ul>",
             "</section>"]
-    toc = ['<nav id="contents"><h2>Contents</h2><ul>',
-           '<li class="front"><a href="#replication-summary">Replication summary</a></li>']
-    toc += [f'<li><a href="#{ch.anchor}">{ch.title_html}</a></li>' for ch in chaps]
-    toc.append('<li class="front"><a href="#references">References</a></li>')
-    toc += [f'<li class="front"><a href="#{a.anchor}">Appendix {a.letter}. {rend.inline(a.title)}</a></li>' for a in apps]
-    toc.append('<li class="front"><a href="#build-note">Build note</a></li></ul></nav>')
+    toc = ['<nav id="contents"><h2>Contents</h2><ul>', _toc_items(rend, chaps, apps), "</ul></nav>"]
     summary = ['<section id="replication-summary"><h2>Replication summary</h2>']
     text = readme_section(readme, r"replication summary")
     if text:
@@ -152,6 +154,39 @@ def front_matter(rend, refs, chaps, rows, readme, extra_tables, apps=()) -> str:
         summary.append("</tbody></table>")
     summary += list(extra_tables) + ["</section>"]
     return "\n".join(head + toc + summary)
+
+
+def _chapter_links(text: str, refs) -> str:
+    """``text`` (HTML) with each "chapter N" of the article a link to it."""
+    return re.sub(r"\bchapter (\d+)\b", lambda m: (f'<a class="xref" href="#{refs.chapters[int(m.group(1))]}">'
+                                                    f"{m.group(0)}</a>" if int(m.group(1)) in refs.chapters
+                                                    else m.group(0)), text)
+
+
+def _toc_items(rend, chaps, apps, plain=False) -> str:
+    """The ``<li>`` of the contents: the front matter's summary, each chapter, the references, the
+    appendices, the build note (the contents, the top bar and the side bar list the same; ``plain``:
+    the chapter titles as text, for the bars, whose hidden copies should hold no formula)."""
+    items = ['<li class="front"><a href="#replication-summary">Replication summary</a></li>']
+    items += [f'<li><a href="#{ch.anchor}">{html.escape(ch.title_text) if plain else ch.title_html}</a></li>'
+              for ch in chaps]
+    items.append('<li class="front"><a href="#references">References</a></li>')
+    items += [f'<li class="front"><a href="#{a.anchor}">Appendix {a.letter}. {rend.inline(a.title)}</a></li>'
+              for a in apps]
+    items.append('<li class="front"><a href="#build-note">Build note</a></li>')
+    return "".join(items)
+
+
+def navigation(rend, chaps, apps=()) -> str:
+    """The chapters within reach on every screen, without a script: a bar that stays at the top of a
+    narrow window (the contents, then each chapter by its number, its title as the link's tooltip),
+    a side bar with the whole contents beside the text of a wide one."""
+    numbers = "".join(f'<a href="#{ch.anchor}" title="{html.escape(ch.title_text)}">{ch.number}</a>'
+                      for ch in chaps)
+    return ('<nav class="topbar" aria-label="Chapters"><a href="#contents">Contents</a>'
+            f'<span class="chapter-numbers">{numbers}</span><a href="#references">Refs</a></nav>'
+            '<nav class="sidebar" aria-label="Chapters"><a class="sidebar-title" href="#contents">Contents</a>'
+            f"<ul>{_toc_items(rend, chaps, apps, plain=True)}</ul></nav>")
 
 
 def bibliography_html(refs) -> str:
@@ -230,8 +265,38 @@ thead th { border-bottom: 2px solid var(--ink); }
 table.data caption { caption-side: top; font-size: .9rem; color: var(--muted); text-align: left; padding-bottom: .4rem; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 table.note th { font-weight: normal; color: var(--muted); }
-nav#contents ul { list-style: none; padding-left: 0; } nav#contents li { margin: .15rem 0; }
-nav#contents li:not(.front) { padding-left: 1.2rem; }
+nav#contents ul, nav.topbar ul, nav.sidebar ul { list-style: none; padding-left: 0; }
+nav#contents li { margin: .15rem 0; } nav#contents li:not(.front) { padding-left: 1.2rem; }
+/* the chapters within reach: a bar at the top of a narrow window, a side bar beside a wide one */
+nav.topbar { position: sticky; top: 0; z-index: 10; display: flex; gap: .9rem; align-items: baseline;
+  background: rgba(255, 255, 255, .97); border-bottom: 1px solid var(--rule); padding: .4rem 0;
+  margin: -1rem 0 1rem; font: .85rem/1.35 system-ui, sans-serif; overflow-x: auto; white-space: nowrap; }
+nav.topbar .chapter-numbers { flex: 1; display: flex; gap: .2rem; }
+nav.topbar .chapter-numbers a { min-width: 1.6rem; text-align: center; padding: .05rem 0; border-radius: 3px; }
+nav.topbar .chapter-numbers a:hover { background: #eef3fa; text-decoration: none; }
+nav.sidebar li { margin: .25rem 0; } nav.sidebar li:not(.front) { padding-left: .8rem; }
+nav.sidebar { display: none; }
+@media (min-width: 80rem) {
+  nav.topbar { display: none; }
+  nav.sidebar { display: block; position: fixed; top: 0; bottom: 0; left: 0; box-sizing: border-box;
+    width: min(17rem, calc(50vw - 24.5rem)); overflow-y: auto; padding: 1.5rem .9rem;
+    border-right: 1px solid var(--rule); font: .78rem/1.35 system-ui, sans-serif; }
+  nav.sidebar .sidebar-title { font-weight: 600; }
+}
+[id] { scroll-margin-top: 3rem; }
+h2 a.anchor, h3 a.anchor, h4 a.anchor { margin-left: .4rem; color: var(--muted); opacity: .35; font-weight: normal; }
+h2:hover a.anchor, h3:hover a.anchor, h4:hover a.anchor, a.anchor:focus { opacity: 1; }
+a.anchor::before { content: "#"; }
+p.back { font: .8rem system-ui, sans-serif; text-align: right; margin-top: 2rem; }
+figure.figure a.zoom { cursor: zoom-in; }
+div.output { overflow-x: auto; }
+/* a phone: nothing wider than the screen; a wide table or formula scrolls inside its own box */
+@media (max-width: 48rem) {
+  html { font-size: 16px; } body { padding: 0 .75rem; margin-top: 1rem; overflow-wrap: anywhere; }
+  table { display: block; overflow-x: auto; max-width: 100%; } .equation { overflow-x: auto; }
+  pre { overflow-wrap: normal; }
+  span.imath { display: inline-block; max-width: 100%; overflow-x: auto; overflow-y: hidden; vertical-align: middle; }
+}
 .live { border: 1px dashed var(--accent); padding: .4rem .8rem; font-size: .9rem; }
 .tex-error { color: #b00; background: #fee; }
 ol.references li { margin-bottom: .4rem; }
@@ -247,7 +312,9 @@ section.appendix h2.appendix-title { font-size: 1.45rem; }
 @page :first { @top-center { content: none; } @bottom-center { content: none; } }
 @media print {
   html { font-size: 11pt; } body { max-width: none; margin: 0; padding: 0; }
-  details.code { display: none; } section.chapter, #references, section.appendix { break-before: page; }
+  details.code, nav.topbar, nav.sidebar, a.anchor, p.back { display: none; }
+  section.chapter, #references, section.appendix { break-before: page; }
+  [id] { scroll-margin-top: 0; }
   a { color: inherit; } h2, h3, h4 { break-after: avoid; } .equation { break-inside: avoid; }
   /* a table stays whole, but one of 6 rows or more may break between its rows (its head repeated) */
   table { break-inside: avoid; } table:has(tbody > tr:nth-child(6)) { break-inside: auto; }
@@ -265,11 +332,11 @@ def _css_string(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def page_html(front, chapters_html, biblio, note, appendices_html="") -> str:
+def page_html(front, chapters_html, biblio, note, appendices_html="", nav="") -> str:
     css = _CSS.replace("RUNNING_TITLE", _css_string(RUNNING_TITLE))
     return "\n".join([
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{html.escape(TITLE)} — a reproduction</title>",
         f"<style>{css}{_pygments_css()}</style></head><body>",
-        front, "<main>", chapters_html, "</main>", biblio, appendices_html, note, "</body></html>\n"])
+        nav, front, "<main>", chapters_html, "</main>", biblio, appendices_html, note, "</body></html>\n"])

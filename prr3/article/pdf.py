@@ -130,6 +130,19 @@ def _levels(heads, headings):
     return out
 
 
+def _drop_file_links(writer) -> None:
+    """Remove the links to files (a figure's link to its own picture): in a PDF they would name a
+    path of the build machine.  Links to the web and inside the document stay."""
+    from pypdf.generic import ArrayObject, NameObject
+    for pg in writer.pages:
+        annots = pg.get("/Annots")
+        if not annots:
+            continue
+        keep = [a for a in annots.get_object()
+                if not re.match(r"^(?!https?://)[a-z][a-z0-9+.\-]*:", str(a.get_object().get("/A", {}).get("/URI", "http:")), re.I)]
+        pg[NameObject("/Annots")] = ArrayObject(keep)
+
+
 def finish_pdf(printed, out, headings=None, title: str | None = None, authors=None) -> Path:
     """Write ``printed`` (Chromium's PDF) to ``out`` with its bookmarks, title and authors.
 
@@ -165,6 +178,7 @@ def finish_pdf(printed, out, headings=None, title: str | None = None, authors=No
         writer = PdfWriter(clone_from=reader)
     finally:
         quiet.setLevel(level)
+    _drop_file_links(writer)
     heads = _levels(heads, headings or [])
     if NameObject("/Outlines") in writer.root_object:  # Chromium's nesting under the title: rebuilt
         del writer.root_object[NameObject("/Outlines")]

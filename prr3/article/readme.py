@@ -29,7 +29,8 @@ def readme_figure_table(readme) -> list:
         m = _ROW.match(line.strip())
         if not m:
             continue
-        cells = [c.strip() for c in m.group(1).split("|")]
+        # a GFM table cell may hold an escaped bar, backslash-bar: split only at the others, then unescape
+        cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", m.group(1))]
         files = _FILE.findall(line)
         if not files:
             continue
@@ -62,6 +63,8 @@ def figure_descriptions(rows) -> dict:
     """``{file stem: README description}``, the "Figure N:" prefix dropped."""
     out = {}
     for desc, files, _ in rows:
+        if re.fullmatch(r"(Fig\.|Figure|Table)\s+\w+", desc.strip()):
+            continue  # a bare number (the replication summary's row of Table 1) describes nothing
         d = re.sub(r"^(Figure|Table)\s+\w+\s*:\s*", "", desc)
         for f in files:
             out.setdefault(f.rpartition(".")[0], d)

@@ -52,7 +52,8 @@ from .htmltable import table_html, table_note
 from .markdown import Renderer
 from .notebook import Chapter, read_notebook, render_chapter, chapters
 from .numbering import Figure, number_equations, number_figures, place_tables, Plan
-from .page import AUTHORS, TITLE, appendices, appendix_html, bibliography_html, build_note, front_matter, page_html
+from .page import (AUTHORS, TITLE, appendices, appendix_html, bibliography_html, build_note, front_matter, navigation,
+                   page_html)
 from .readme import figure_descriptions, readme_figure_table
 from .xref import Refs
 
@@ -172,7 +173,7 @@ def _build(out: Path, chaps, figure_dir: Path, readme, notebook_dir: Path, docs_
                     shutil.copyfile(figure_dir / f"{fig.stem}.png", tmp)
     # the bibliography last: the appendices' citations are numbered too
     write_text_atomic(out / "index.html", page_html(front, "\n".join(body), bibliography_html(refs), build_note(),
-                                                    appendix))
+                                                    appendix, navigation(rend, chaps, apps)))
     figs = tuple(f for plan in plans for f in plan.images.values())
     return Article(out / "index.html", tuple(chaps), figs, dict(refs.tables), dict(refs.equations),
                    tuple(refs.cited), tuple(refs.warnings), {a.path.name: a.anchor for a in apps})

@@ -58,7 +58,9 @@ def _link_list(head: str, space: str, nums: str, table: dict) -> str:
         if re.fullmatch(_SEP, part) or not part:
             out.append(html.escape(part))
             continue
-        anchor = table.get(part.lstrip("0") or part) if not part.startswith("S") else table.get(part)
+        key = (part.lstrip("0") or part) if not part.startswith("S") else part
+        # a panel ("Fig. 4a") is a link to its figure when the article numbers no panel
+        anchor = table.get(key) or table.get(re.sub(r"(?<=\d)[a-z]$", "", key))
         text = html.escape((head + space + part) if first else part)
         out.append(f'<a class="xref" href="#{anchor}">{text}</a>' if anchor else text)
         first = False
