@@ -27,8 +27,9 @@ venv: $(STAMP)
 compile: $(STAMP)
 	$(PY) -m prr3 compile
 
+# a worker per core (pytest-xdist), each test file on one worker (its module fixtures built once)
 test: $(STAMP)
-	$(PY) -m pytest -q --nbval tests notebooks
+	$(PY) -m pytest -q -n $(or $(TEST_WORKERS),auto) --dist loadfile --nbval tests notebooks
 
 reproduce: $(STAMP)
 	$(PY) -m prr3 reproduce

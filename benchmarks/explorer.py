@@ -27,13 +27,10 @@ import argparse
 import json
 import os
 import signal
-import socket
 import statistics
 import subprocess
 import sys
 import time
-import urllib.error
-import urllib.request
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,38 +66,17 @@ def kernel(rounds: int, updates: int) -> dict:
     return {"seconds": secs, "median": med, "budget": BUDGET}
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _wait_for_server(url: str, proc, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while True:
-        try:
-            with urllib.request.urlopen(url + "voila/api/shutdown/none", timeout=2):
-                return
-        except urllib.error.HTTPError:
-            return  # the server answers (the probe URL itself does not exist)
-        except OSError:
-            if proc.poll() is not None:
-                raise RuntimeError(f"prr3 app exited {proc.returncode}")
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"prr3 app did not answer within {timeout:g} s")
-            time.sleep(0.3)
-
-
 def browser(updates: int, warm: bool = True, settle: float = 30.0) -> dict:
     """First page and map-update seconds of the app in headless Chromium (see the module docstring)."""
     sys.path.insert(0, str(ROOT / "tests"))
+    from _appserver import free_port, wait_until_serving
     from _chromium import browser_missing, page  # the tests' Chromium, network cut off
-    from prr3.explore.app import MAP_RECORDER_JS
+    from prr3.explore.pagescripts import MAP_RECORDER_JS
 
     why = browser_missing()
     if why:
         raise RuntimeError(f"--browser: {why}")
-    port = _free_port()
+    port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "prr3", "app", "--port", str(port)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
@@ -109,7 +85,7 @@ def browser(updates: int, warm: bool = True, settle: float = 30.0) -> dict:
             " return m && p && m.naturalWidth > 0 && p.naturalWidth > 0; })()")
     out = {}
     try:
-        _wait_for_server(url, proc)
+        wait_until_serving(url, proc)
         if warm:  # a first visit loads numba's compiled kernels from disk into the OS cache
             with page(1500, 1000) as (pg, _):
                 pg.goto(url, wait_until="load", timeout=300_000)

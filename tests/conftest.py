@@ -30,7 +30,11 @@ def random_reachable_poses(design, rng, n, mode, spread=120.0):
 
 def pytest_collection_finish(session):
     # the 3-RRR chapters (tests/test_reproduce_arch.py) run in a process of their own from here on,
-    # on the core the rest of the suite leaves idle; their test waits for them
+    # on the core the rest of the suite leaves idle; their test waits for them.  Under pytest-xdist
+    # (make test: a worker per core) every worker collects every test: the test starts them itself
+    import os
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return
     if any(item.nodeid.startswith("tests/test_reproduce_arch.py::test_the_3rrr_chapters") for item in session.items):
         from test_reproduce_arch import start_background_run
         start_background_run()

@@ -17,21 +17,21 @@ from __future__ import annotations
 import math
 import os
 import signal
-import socket
 import subprocess
 import sys
-import time
-import urllib.request
 
 import pytest
 
 import prr3
 
 from prr3 import Design, PAPER_DESIGN
-from prr3.explore.app import MAP_RECORDER_JS, NARROW_PAGE_JS, ExplorerApp, app_notebook
+from prr3.explore.app import ExplorerApp, app_notebook
+from prr3.explore.pagescripts import MAP_RECORDER_JS, NARROW_PAGE_JS
 from prr3.explore.explorer import explorer_loci, position_report
 
+from _appserver import free_port, wait_until_serving
 from _chromium import page, require_browser
+
 
 def test_one_panel_drives_both_views():
     app = ExplorerApp(PAPER_DESIGN, x=20.0, y=-10.0, mode=1)
@@ -111,33 +111,18 @@ def test_cli_app_bad_input(args, word):
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and word in r.stderr, r.stderr
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def app_server():
     """``python -m prr3 app`` on a free port; stopped (with its Voilà and kernel) afterwards."""
     require_browser()
-    port = _free_port()
+    port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "prr3", "app", "--port", str(port)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
-    deadline = time.monotonic() + 120
-    while True:
-        try:
-            with urllib.request.urlopen(url + "voila/api/shutdown/none", timeout=2):
-                pass
-        except urllib.error.HTTPError:
-            break  # the server answers (the probe URL itself does not exist)
-        except OSError:
-            if proc.poll() is not None:
-                pytest.fail(f"prr3 app exited {proc.returncode}: {proc.stderr.read()[-2000:]}")
-            if time.monotonic() > deadline:
-                pytest.fail("prr3 app did not answer within 120 s")
-            time.sleep(0.3)
+    try:
+        wait_until_serving(url, proc)
+    except RuntimeError as e:
+        pytest.fail(f"{e}: {proc.stderr.read()[-2000:] if proc.poll() is not None else ''}")
     yield url
     os.killpg(proc.pid, signal.SIGTERM)  # the process group this fixture started: app, Voila, kernel
     try:

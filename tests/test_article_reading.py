@@ -181,3 +181,21 @@ def test_headings_are_anchors_chapters_lead_back_and_figures_open_full_size(arti
         pg.wait_for_url(re.compile(re.escape(widest.src) + "$"))
         natural = pg.evaluate("document.images[0].naturalWidth")
         assert natural > 1100
+
+
+def test_a_panel_of_a_figure_links_to_the_figure():
+    from prr3.article.xref import Refs, linkify
+    refs = Refs()
+    refs.figures.update({"4": "fig-4", "S2": "fig-s2"})
+    assert linkify("the paper's Fig. 4a and Figure S2", refs) == (
+        'the paper&#x27;s <a class="xref" href="#fig-4">Fig. 4a</a> and <a class="xref" href="#fig-s2">Figure S2</a>')
+    assert linkify("Figure 5b", refs) == "Figure 5b"  # no Figure 5: plain text
+
+
+def test_what_the_reproduction_adds_names_its_extensions(article):
+    text = article.index.read_text(encoding="utf-8")
+    adds = _prose(re.search(r"<h2>What this reproduction adds</h2><ul>(.*?)</ul>", text, re.S).group(1))
+    for claim in ("3-RPR", "3-RRR", "characteristic length", "atlas", "assembly mode", "architecture"):
+        assert claim in adds, claim
+    assert re.search(r'<h2>What this reproduction adds</h2><ul>.*?<a class="xref" href="#chapter-8">chapter 8</a>',
+                     text, re.S)

@@ -29,6 +29,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from ..arch import get as get_architecture, names as arch_names
@@ -37,11 +38,12 @@ from ..analysis.isotropy import ISOTROPIC_THETA
 from ..errors import Interrupted
 from .widgets import CONTROL_WIDTH, MapExplorer, PoseExplorer, control_layout, picture_box, wrapping_box
 
-__all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve",
-           "MAP_RECORDER_JS", "NARROW_PAGE_JS"]
+__all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve"]
 
 #: Voilà's usual port.
 DEFAULT_PORT = 8866
+#: seconds Voilà has to stop after being asked before it is asked again (twice), then killed
+_STOP_GRACE = 5.0
 TEMPLATE = "prr3"
 
 
@@ -203,42 +205,6 @@ class ExplorerApp:
             self._syncing = False
 
 
-#: A script for a browser driving the app (tests/test_app.py, benchmarks/explorer.py --browser):
-#: evaluated in the page, it starts ``window.__prr3 = {input, changes}``: ``input`` the time
-#: (performance.now(), ms) of the first keydown/input/change event after it ran, ``changes`` one
-#: ``{t, w}`` per new picture of the map, once decoded (``w`` its natural width, 0 if it failed).
-MAP_RECORDER_JS = """() => {
-  window.__prr3 = {input: null, changes: []};
-  const img = document.querySelector('img.prr3-map-image');
-  if (window.__prr3_img !== img) {  // a new picture (the architecture menu rebuilds the views)
-    window.__prr3_img = img;
-    new MutationObserver(() => {
-      const rec = window.__prr3;
-      img.decode().then(() => rec.changes.push({t: performance.now(), w: img.naturalWidth}),
-                        () => rec.changes.push({t: performance.now(), w: 0}));
-    }).observe(img, {attributes: true, attributeFilter: ['src']});
-  }
-  if (!window.__prr3_armed) {
-    window.__prr3_armed = true;
-    for (const ev of ['keydown', 'input', 'change'])
-      document.addEventListener(ev, () => { if (window.__prr3.input === null) window.__prr3.input = performance.now(); }, true);
-  }
-}"""
-
-#: A script returning how the page fits the window: the page's and the window's widths (px),
-#: the boxes ``{x, y, w, h}`` of both pictures and of the first slider, the narrowest visible
-#: control (px) -- what a narrow-screen check needs.
-NARROW_PAGE_JS = """() => {
-  const box = (el) => { const r = el.getBoundingClientRect(); return {x: r.left, y: r.top, w: r.width, h: r.height}; };
-  const controls = Array.from(document.querySelectorAll('[class*="prr3-control-"]')).filter((e) => e.offsetParent);
-  return {page: document.documentElement.scrollWidth, window: window.innerWidth,
-          pose: box(document.querySelector('img.prr3-pose-image')),
-          map: box(document.querySelector('img.prr3-map-image')),
-          slider: box(document.querySelector('.prr3-control-x')),
-          narrowest: Math.min(...controls.map((e) => e.getBoundingClientRect().width))};
-}"""
-
-
 def app_notebook(design=PAPER_DESIGN):
     """The notebook Voilà serves: a title, a line of help and one cell showing :class:`ExplorerApp`."""
     import nbformat
@@ -285,6 +251,8 @@ def write_template(root) -> Path:
 
 def voila_command(notebook, port: int = DEFAULT_PORT, open_browser: bool = False) -> list:
     """The Voilà command line serving ``notebook`` on 127.0.0.1:``port``."""
+    # no preheated kernel: measured on 2 cores it made the first page slower (7.4 s against 6.6 s) and
+    # the first updates too (0.93 s against 0.54 s), the pool's next kernel starting beside them
     cmd = [sys.executable, "-m", "voila", str(notebook), f"--port={int(port)}", "--Voila.ip=127.0.0.1",
            f"--template={TEMPLATE}", "--theme=light", "--Voila.port_retries=0"]
     if not open_browser:
@@ -302,6 +270,34 @@ def _check_port_free(port: int) -> None:
         except OSError as e:
             raise ValueError(f"--port {port}: 127.0.0.1:{port} is in use ({e.strerror or e}); "
                              "choose another --port") from None
+
+
+def _note_children(proc, seen: dict) -> None:
+    """Add every live descendant of ``proc`` to ``seen`` (pid -> psutil.Process)."""
+    import psutil
+    try:
+        for c in psutil.Process(proc.pid).children(recursive=True):
+            seen.setdefault(c.pid, c)
+    except psutil.Error:
+        pass
+
+
+def _stop_orphans(seen: dict) -> None:
+    """Stop the processes Voila started that outlived it: a kernel its pool was starting when it
+    was stopped is not shut down by Voila (it fails to find it) and would run on, an orphan."""
+    import psutil
+    alive = [p for p in seen.values() if p.is_running()]
+    for p in alive:
+        try:
+            p.terminate()
+        except psutil.Error:
+            pass
+    _, alive = psutil.wait_procs(alive, timeout=3)
+    for p in alive:
+        try:
+            p.kill()
+        except psutil.Error:
+            pass
 
 
 def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = False) -> int:
@@ -337,11 +333,22 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
             proc.terminate()
 
         previous = {sig: signal.signal(sig, terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
+        seen = {}  # every process Voila started (its kernels), as psutil.Process by pid
         try:
+            asked, since = 0, None  # times this loop asked Voila to stop; when the stop was asked for
             while True:
                 try:
-                    status = proc.wait()
+                    status = proc.wait(timeout=0.2)
                     break
+                except subprocess.TimeoutExpired:
+                    _note_children(proc, seen)
+                    # a SIGTERM that reaches Voila while it is starting is logged and lost (its event
+                    # loop is not running yet): ask again, then kill it, rather than serve on
+                    if stopped_by:
+                        since = since or time.monotonic()
+                        if time.monotonic() - since > _STOP_GRACE * (asked + 1):
+                            asked += 1
+                            (proc.terminate if asked < 3 else proc.kill)()
                 except KeyboardInterrupt:
                     # a terminal's Ctrl-C reaches Voila too (same process group), a SIGINT sent to
                     # this process alone does not: stop it either way, and wait for it to finish
@@ -357,3 +364,4 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
             if proc.poll() is None:
                 proc.kill()
                 proc.wait()
+            _stop_orphans(seen)  # before the folder they run in is removed

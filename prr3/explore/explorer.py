@@ -31,15 +31,19 @@ from ..motion.jacobians import inverse_conditions, jacobians
 from ..analysis.loci import Loci, position_grid
 from ..analysis.orientation import MATRICES, best_over_theta
 from ..plotting import draw_base, plot_loci, sign_label
+from ..plotting.lociplot import BOUNDARY_STEP
 from ..plotting.sketch import draw, label_pose
 
-__all__ = ["EXPLORER_STEP", "EXPLORER_N_THETA", "MATRIX_LABELS", "PoseReport", "pose_report",
+__all__ = ["EXPLORER_STEP", "EXPLORER_N_THETA", "LIVE_BOUNDARY_STEP", "MATRIX_LABELS", "PoseReport", "pose_report",
            "draw_pose", "explorer_loci", "PositionReport", "position_report", "draw_map", "empty_workspace"]
 
 #: Grid step (mm) of the explorer's maps: 101 x 101 positions for the paper's design.
 EXPLORER_STEP = 10.0
 #: Coarse theta samples of the explorer's maps (exact method: arc ends and refinement included).
 EXPLORER_N_THETA = 36
+#: mm between the nodes the live map traces the workspace boundary on (figures: 2 mm); half the
+#: explorer's grid step, and a fifth of the boundary's cost on every redraw
+LIVE_BOUNDARY_STEP = 5.0
 
 #: How the matrices are written in titles (mathtext).
 MATRIX_LABELS = {"A_bar": r"$\bar{\mathbf{A}}$", "B": r"$\mathbf{B}$", "K_bar": r"$\bar{\mathbf{K}}$"}
@@ -265,7 +269,7 @@ def position_report(loci: Loci, matrix: str, mode: int, x: float, y: float) -> P
 
 
 def draw_map(ax, loci: Loci, matrix: str, mode: int, x: float, y: float, colorbar: bool = True,
-             tidy_labels: bool = False) -> PositionReport:
+             tidy_labels: bool = False, boundary_step: float = BOUNDARY_STEP) -> PositionReport:
     """Isoconditioning map of ``matrix`` in ``mode`` with the position (x, y) marked.
 
     Draws :func:`prr3.plotting.plot_loci` and a white-edged star at (x, y);
@@ -274,7 +278,8 @@ def draw_map(ax, loci: Loci, matrix: str, mode: int, x: float, y: float, colorba
     When no grid node is reachable, the base and :func:`empty_workspace`'s sentence
     are drawn instead of a map.
     ``tidy_labels``: drop overlapping level labels (twice the labelling time; for
-    static figures, not for the live view).
+    static figures, not for the live view).  ``boundary_step``: mm between the nodes the
+    workspace boundary is traced on (the live view: :data:`LIVE_BOUNDARY_STEP`).
 
     Returns
     -------
@@ -295,7 +300,7 @@ def draw_map(ax, loci: Loci, matrix: str, mode: int, x: float, y: float, colorba
                 color="C3", fontsize=9, wrap=True, bbox=dict(boxstyle="round", fc="white", ec="C3"))
         return rep
     # the live view redraws on every change: one labelling pass unless asked (static figures)
-    plot_loci(ax, loci, matrix, mode, colorbar=colorbar, tidy_labels=tidy_labels,
+    plot_loci(ax, loci, matrix, mode, colorbar=colorbar, tidy_labels=tidy_labels, boundary_step=boundary_step,
               title=(f"{MATRIX_LABELS[matrix]}, mode {mode} ({sign_label(mode)}): best 1/\u03ba over \u03b8\n"
                      + ", ".join(f"{n} = {getattr(d, n):g}" for n in d.parameter_names())
                      + f" mm; {loci.grid.step:g} mm grid"))

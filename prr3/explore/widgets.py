@@ -35,7 +35,7 @@ from matplotlib.figure import Figure
 
 from .. import checks
 from ..arch.design import PAPER_DESIGN
-from .explorer import EXPLORER_N_THETA, EXPLORER_STEP, draw_map, draw_pose, explorer_loci
+from .explorer import EXPLORER_N_THETA, EXPLORER_STEP, LIVE_BOUNDARY_STEP, draw_map, draw_pose, explorer_loci
 from ..analysis.isotropy import ISOTROPIC_THETA
 from ..analysis.orientation import MATRICES
 from ..plotting import sign_label
@@ -180,7 +180,8 @@ class _View:
             ax.set_axis_off()
             self.text = f"invalid design: {e}"
         buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=fig.dpi)
+        # the fastest zlib level: a live picture is encoded on every change and sent once
+        fig.savefig(buf, format="png", dpi=fig.dpi, pil_kwargs={"compress_level": 1})
         self.figure, self.png = fig, buf.getvalue()
         self.image.value = self.png
         # pre-wrap: long lines wrap on a narrow screen instead of widening the page
@@ -297,7 +298,7 @@ class MapExplorer(_DesignView):
         (loci cached by design); return the text."""
         design, v = self._design_of(dict(values))
         loci = explorer_loci(design, v["mode"], step=self.step, n_theta=self.n_theta)
-        self.report = draw_map(ax, loci, v["matrix"], v["mode"], v["x"], v["y"])
+        self.report = draw_map(ax, loci, v["matrix"], v["mode"], v["x"], v["y"], boundary_step=LIVE_BOUNDARY_STEP)
         return self.report.text()
 
 

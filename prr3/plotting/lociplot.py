@@ -58,15 +58,20 @@ def _zoom_to_workspace(ax, loci, pad: float = 0.06):
     ax.set_ylim(y0, y1)
 
 
+#: mm between the nodes the workspace boundary is traced on (figures; a live view may pass more)
+BOUNDARY_STEP = 2.0
+
+
 @functools.lru_cache(maxsize=8)
-def _boundary(design: Design, extent: tuple):
+def _boundary(design: Design, extent: tuple, step: float = BOUNDARY_STEP):
     from ..analysis.boundary import boundary_curves
-    return boundary_curves(design, extent=extent, step=2.0)
+    return boundary_curves(design, extent=extent, step=step)
 
 
-def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip=()):
-    """Draw the exact workspace boundary (:func:`prr3.analysis.boundary.boundary_curves`) over the zoomed
-    view of ``grid`` and clip the artists ``clip`` (e.g. a filled contour) to the region inside it.
+def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip=(), step: float = BOUNDARY_STEP):
+    """Draw the exact workspace boundary (:func:`prr3.analysis.boundary.boundary_curves`, traced on a
+    ``step`` mm grid) over the zoomed view of ``grid`` and clip the artists ``clip`` (e.g. a filled
+    contour) to the region inside it.
 
     Returns the boundary's Line2D list.
     """
@@ -77,7 +82,8 @@ def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip
         return ax.contour(X, Y, np.asarray(reachable, dtype=float), levels=[0.5], colors=color, linewidths=lw)
     box = _zoom_box(grid, reachable)
     # a little beyond the view so that the contour closes
-    curves = _boundary(design, tuple(round(v, 6) for v in (box[0] - 20, box[1] + 20, box[2] - 20, box[3] + 20)))
+    curves = _boundary(design, tuple(round(v, 6) for v in (box[0] - 20, box[1] + 20, box[2] - 20, box[3] + 20)),
+                       float(step))
     lines = []
     polys = []
     for c in curves:
@@ -122,7 +128,8 @@ def _extend_one_ring(Z, reach):
 
 def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", boundary: bool = True,
               base: bool = True, colorbar: bool = True, title: str | None = None, fmt="%.1f",
-              mark_best: bool = False, tidy_labels: bool = True, labels: bool = True):
+              mark_best: bool = False, tidy_labels: bool = True, labels: bool = True,
+              boundary_step: float = BOUNDARY_STEP):
     """Isoconditioning map of ``matrix`` in ``mode``: filled 1/kappa, labelled level lines,
     the workspace boundary and the base triangle; the axes are
     zoomed onto the workspace.
@@ -143,6 +150,9 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
         Label the level lines now (after the colour bar).  False leaves them to
         :func:`label_loci`, for a caller that changes the figure's layout afterwards
         (more panels, a shared colour bar, a title).
+    boundary_step : float
+        mm between the nodes the workspace boundary is traced on (default 2; the live explorer's
+        map, redrawn on every change, uses a coarser one).
 
     The filled map is clipped to the exact workspace boundary (:mod:`prr3.analysis.boundary`),
     which is drawn instead of the edge of the reachable grid nodes.
@@ -160,7 +170,7 @@ def plot_loci(ax, loci, matrix: str, mode: int, levels=LEVELS, cmap="viridis", b
     if base:
         draw_base(ax, loci.design, labels=False, color="w")
     if boundary:
-        true_boundary(ax, loci.design, loci.grid, loci.reachable, clip=(cf, cs))
+        true_boundary(ax, loci.design, loci.grid, loci.reachable, clip=(cf, cs), step=boundary_step)
     if mark_best and np.isfinite(Z).any():
         k = int(np.nanargmax(Z))
         ax.plot([X.flat[k]], [Y.flat[k]], "*", color="w", mec="k", mew=0.6, ms=10, zorder=5)
