@@ -199,3 +199,19 @@ def test_what_the_reproduction_adds_names_its_extensions(article):
         assert claim in adds, claim
     assert re.search(r'<h2>What this reproduction adds</h2><ul>.*?<a class="xref" href="#chapter-8">chapter 8</a>',
                      text, re.S)
+
+
+def test_printed_wide_outputs_fit_the_page_without_wrapping(article, server):
+    """Printed (A4, 176 mm of text), a wide block of numbers is set in type small enough that its
+    longest line fits (a block too wide even for 4.5 pt type, a sentence, keeps its type and wraps)."""
+    text = article.index.read_text(encoding="utf-8")
+    wide = re.findall(r'<pre class="output wide" style="--cols: (\d+)">', text)
+    assert len(wide) > 10 and all(88 < int(c) <= 170 for c in wide)
+    with page(665, 900) as (pg, net):
+        pg.goto(server, wait_until="load")
+        pg.emulate_media(media="print")
+        boxes = pg.evaluate("Array.from(document.querySelectorAll('pre.output.wide')).map(p => "
+                            "[p.scrollWidth, p.clientWidth, parseFloat(getComputedStyle(p).fontSize)])")
+    assert len(boxes) == len(wide)
+    assert [b for b in boxes if b[0] > b[1] + 1] == []  # every line within the block's width
+    assert min(b[2] for b in boxes) >= 4.5 * 96 / 72 - 0.01  # never below 4.5 pt

@@ -123,6 +123,21 @@ HIDE_OUTPUT_TAG = "remove-output"
 _PIPE_RULE = re.compile(r"^\s*\|(\s*:?-+:?\s*\|)+\s*$")
 
 
+#: a printed line longer than this (characters) makes its block "wide": printed, the block's type
+#: is made small enough for its longest line to fit the page (no line of a table wraps)
+WIDE_OUTPUT = 88
+WIDEST_OUTPUT = 170
+
+
+def _pre(block: str, cls: str = "output") -> str:
+    cols = max(len(ln) for ln in block.split("\n"))
+    # beyond what 4.5 pt type fits on the page (170 characters: a sentence, not a row of a table)
+    # the block keeps its type and its long lines wrap
+    if WIDE_OUTPUT < cols <= WIDEST_OUTPUT:
+        return f'<pre class="{cls} wide" style="--cols: {cols}">{html.escape(block)}</pre>'
+    return f'<pre class="{cls}">{html.escape(block)}</pre>'
+
+
 def _printed_html(text: str, rend) -> str:
     """Printed text as HTML: a Markdown pipe table in it as a table, the other lines preformatted."""
     lines, parts, i = text.rstrip().split("\n"), [], 0
@@ -140,7 +155,7 @@ def _printed_html(text: str, rend) -> str:
             j += 1
         block = "\n".join(lines[i:j]).strip("\n")
         if block.strip():
-            parts.append(f'<pre class="output">{html.escape(block)}</pre>')
+            parts.append(_pre(block))
         i = j
     return "\n".join(parts)
 
@@ -176,7 +191,7 @@ def _code_cell(cell, ci, plan, rend) -> str:
             elif "text/markdown" in data:
                 parts.append(f'<div class="output">{rend.render(rend.parse(data["text/markdown"]))}</div>')
             elif "text/plain" in data:
-                parts.append(f'<pre class="output">{html.escape(data["text/plain"].rstrip())}</pre>')
+                parts.append(_pre(data["text/plain"].rstrip()))
         elif kind == "error":
             parts.append(f'<pre class="output error">{html.escape(o.get("ename", ""))}: '
                          f'{html.escape(o.get("evalue", ""))}</pre>')

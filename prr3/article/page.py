@@ -290,8 +290,9 @@ a.anchor::before { content: "#"; }
 p.back { font: .8rem system-ui, sans-serif; text-align: right; margin-top: 2rem; }
 figure.figure a.zoom { cursor: zoom-in; }
 div.output { overflow-x: auto; }
-/* a phone: nothing wider than the screen; a wide table or formula scrolls inside its own box */
-@media (max-width: 48rem) {
+/* a phone: nothing wider than the screen; a wide table or formula scrolls inside its own box (on
+   screen only: a printed page is as narrow, and a printed table does not scroll) */
+@media screen and (max-width: 48rem) {
   html { font-size: 16px; } body { padding: 0 .75rem; margin-top: 1rem; overflow-wrap: anywhere; }
   table { display: block; overflow-x: auto; max-width: 100%; } .equation { overflow-x: auto; }
   pre { overflow-wrap: normal; }
@@ -321,6 +322,10 @@ section.appendix h2.appendix-title { font-size: 1.45rem; }
   tr { break-inside: avoid; } caption { break-after: avoid; }
   tbody tr:first-child, tbody tr:nth-last-child(2) { break-after: avoid; }  /* no row alone on a page */
   pre { white-space: pre-wrap; overflow: visible; orphans: 4; widows: 4; }
+  /* a wide printed block (a table of numbers): its type small enough for its longest line to fit
+     the 178 mm of text less the block's padding (a monospace character is 0.6 em wide), down to 4.5 pt;
+     its lines never wrap */
+  pre.output.wide { white-space: pre; overflow: hidden; font-size: max(4.5pt, min(.82rem, calc((176mm - 1.6rem - 3px) / (.61 * var(--cols))))); }
   figure.figure { break-inside: avoid; break-before: auto; margin: 1rem 0; }
   figure.figure img { max-height: 80mm; width: auto; }
 }
