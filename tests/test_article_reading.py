@@ -215,3 +215,13 @@ def test_printed_wide_outputs_fit_the_page_without_wrapping(article, server):
     assert len(boxes) == len(wide)
     assert [b for b in boxes if b[0] > b[1] + 1] == []  # every line within the block's width
     assert min(b[2] for b in boxes) >= 4.5 * 96 / 72 - 0.01  # never below 4.5 pt
+
+
+def test_every_number_of_an_equation_range_or_list_is_a_link():
+    from prr3.article.xref import Refs, linkify
+    refs = Refs()
+    refs.equations.update({"4a": "eq-tag-4a", "4b": "eq-tag-4b", "1c": "eq-tag-1c"})
+    assert linkify("eqs. (4a)–(4b) hold", refs) == (
+        '<a class="xref" href="#eq-tag-4a">eqs. (4a</a>)–(<a class="xref" href="#eq-tag-4b">4b</a>) hold')
+    assert linkify("Eqs. (1c) and (2c)", refs) == '<a class="xref" href="#eq-tag-1c">Eqs. (1c</a>) and (2c)'
+    assert linkify("eq. (4b) and 5 more", refs) == '<a class="xref" href="#eq-tag-4b">eq. (4b</a>) and 5 more'

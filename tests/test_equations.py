@@ -55,8 +55,9 @@ def _citations(tokens):
     for t in _walk(tokens):
         if t.type == "text":
             for m in _XREF.finditer(t.content):
-                if m.group("eq"):
-                    yield m.group("en"), m.group(0)
+                if m.group("eq"):  # each number of "eq. (8c)", "eqs. (4a)–(4b)", "Eqs. (1c) and (2c)"
+                    for num in re.findall(r"\d+[a-z]?", m.group("en")):
+                        yield num, m.group(0)
 
 
 def _tags(tokens):
@@ -123,9 +124,12 @@ def test_every_citation_is_linked_to_its_equation_by_the_articles_passes(article
                 out = linkify(t.content, refs)
                 for m in _XREF.finditer(t.content):
                     if m.group("eq"):
-                        link = f'<a class="xref" href="#eq-tag-{m.group("en")}">'
-                        assert link + m.group(0).replace("&", "&amp;") + "</a>" in out, (m.group(0), out)
-                        n += 1
+                        nums = re.findall(r"\d+[a-z]?", m.group("en"))
+                        head = m.group("eq") + m.group("es")
+                        for k, num in enumerate(nums):  # the first linked with "eq. (", the others alone
+                            link = f'<a class="xref" href="#eq-tag-{num}">' + (head if k == 0 else "") + num + "</a>"
+                            assert link.replace("&", "&amp;") in out, (m.group(0), out)
+                            n += 1
     assert n >= 20   # the chapters cite the paper's equations about 20 times or more
     # and the second pass writes the anchors those links point to, with the paper's number
     rend = Renderer(refs)

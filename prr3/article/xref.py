@@ -46,7 +46,7 @@ _XREF = re.compile(
     rf"(?P<fig>\b(?:Fig(?:ure)?s?\.?))(?P<fs>\s+)(?P<fn>{_NUM}(?:{_SEP}{_NUM}\b)*)"
     rf"|(?P<tab>\bTables?)(?P<ts>\s+)(?P<tn>{_NUM}(?:{_SEP}{_NUM}\b)*)"
     rf"|(?P<ch>\b(?:[Cc]hapters?|[Nn]otebooks?))(?P<cs>\s+)(?P<cn>\d+(?:{_SEP}\d+\b)*)"
-    rf"|(?P<eq>\b(?:[Ee]qs?\.|[Ee]quations?))(?P<es>\s*\(?)(?P<en>\d+[a-z]?)"
+    rf"|(?P<eq>\b(?:[Ee]qs?\.|[Ee]quations?))(?P<es>\s*\(?)(?P<en>\d+[a-z]?(?:\)?{_SEP}\(\d+[a-z]?)*)"
     r"|\\(?:eq)?ref\{(?P<lab>[^{}]+)\}"
     r"|\[(?P<cite>@[\w:\-]+(?:\s*;\s*@[\w:\-]+)*)\]")
 
@@ -80,9 +80,15 @@ def linkify(text: str, refs: Refs) -> str:
         elif g["ch"]:
             out.append(_link_list(g["ch"], g["cs"], g["cn"], {str(k): v for k, v in refs.chapters.items()}))
         elif g["eq"]:
-            anchor = refs.equations.get(g["en"])
-            t = html.escape(g["eq"] + g["es"] + g["en"])
-            out.append(f'<a class="xref" href="#{anchor}">{t}</a>' if anchor else t)
+            # "eq. (8c)", and each number of "eqs. (4a)–(4b)" or "Eqs. (1c) and (2c)"
+            head = g["eq"] + g["es"]
+            for k, part in enumerate(re.split(r"(\d+[a-z]?)", g["en"])):
+                if k % 2 == 0:
+                    out.append(html.escape(part if k else ""))
+                    continue
+                anchor = refs.equations.get(part)
+                t = html.escape((head if k == 1 else "") + part)
+                out.append(f'<a class="xref" href="#{anchor}">{t}</a>' if anchor else t)
         elif g["lab"]:
             out.append(eqref(g["lab"], refs))
         else:
