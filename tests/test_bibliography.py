@@ -81,31 +81,34 @@ def test_author_names():
         bib.format_authors("A, B, C, D")
 
 
-def test_entry_rules(tmp_path):
-    def load(body):
-        p = tmp_path / "x.bib"
-        p.write_text(body, encoding="utf-8")
-        return bib.load_references(p)
+_OK = "@book{k, author = {A, B.}, title = {T}, publisher = {P}, year = {2000}, note = {DOI not checked}}"
 
-    ok = "@book{k, author = {A, B.}, title = {T}, publisher = {P}, year = {2000}, note = {DOI not checked}}"
-    (r,) = load(ok)
+
+def _load(tmp_path, body):
+    p = tmp_path / "x.bib"
+    p.write_text(body, encoding="utf-8")
+    return bib.load_references(p)
+
+
+def test_entry_rules(tmp_path):
+    (r,) = _load(tmp_path, _OK)
     assert r.key == "k" and r.year == 2000 and r.url is None and r.note == "DOI not checked"
-    with pytest.raises(ValueError, match="neither a doi"):
-        load(ok.replace(", note = {DOI not checked}", ""))
-    with pytest.raises(ValueError, match="not of the form 10"):
-        load(ok.replace("note = {DOI not checked}", "doi = {doi:10.1/x}"))
-    with pytest.raises(ValueError, match="archiveprefix"):
-        load(ok.replace("note = {DOI not checked}", "eprint = {0707.2006}"))
-    with pytest.raises(ValueError, match="missing publisher"):
-        load(ok.replace("publisher = {P}, ", ""))
-    with pytest.raises(ValueError, match="keywords must be"):
-        load(ok.replace("year", "keywords = {misc}, year"))
-    with pytest.raises(ValueError, match="k: author: "):
-        load(ok.replace("{A, B.}", "{A, B, C, D}"))
-    with pytest.raises(ValueError, match="entry type @misc is not supported"):
-        load(ok.replace("@book", "@misc"))
-    (r,) = load(ok.replace("note = {DOI not checked}", "eprint = {0707.2006}, archiveprefix = {arXiv}"))
+    (r,) = _load(tmp_path, _OK.replace("note = {DOI not checked}", "eprint = {0707.2006}, archiveprefix = {arXiv}"))
     assert r.url == "https://arxiv.org/abs/0707.2006"
+
+
+@pytest.mark.parametrize("old, new, match", [
+    (", note = {DOI not checked}", "", "neither a doi"),
+    ("note = {DOI not checked}", "doi = {doi:10.1/x}", "not of the form 10"),
+    ("note = {DOI not checked}", "eprint = {0707.2006}", "archiveprefix"),
+    ("publisher = {P}, ", "", "missing publisher"),
+    ("year", "keywords = {misc}, year", "keywords must be"),
+    ("{A, B.}", "{A, B, C, D}", "k: author: "),
+    ("@book", "@misc", "entry type @misc is not supported"),
+])
+def test_entry_rules_refuse(tmp_path, old, new, match):
+    with pytest.raises(ValueError, match=match):
+        _load(tmp_path, _OK.replace(old, new))
 
 
 # ---------------------------------------------------------------------------------------------
