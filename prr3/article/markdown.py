@@ -18,7 +18,7 @@ import html
 import re
 from pathlib import Path
 
-from .xref import Refs, linkify, math_html, plain_text
+from .xref import Refs, linkify, math_html, plain_text, slug
 
 __all__ = ["markdown_parser", "Renderer"]
 
@@ -65,7 +65,7 @@ class Renderer:
 
     def _heading_id(self, text: str) -> str:
         """A new id for a heading: ``sec-`` and its words (``-2``, ``-3``... when taken)."""
-        base = "sec-" + (re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")[:60].strip("-") or "x")
+        base = "sec-" + (slug(text)[:60].strip("-") or "x")
         anchor, k = base, 1
         while anchor in self._heading_ids:
             k += 1

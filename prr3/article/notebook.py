@@ -10,6 +10,7 @@ the article: its log lines stay in the notebook.
 from __future__ import annotations
 
 import html
+import itertools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -129,34 +130,34 @@ WIDE_OUTPUT = 88
 WIDEST_OUTPUT = 170
 
 
-def _pre(block: str, cls: str = "output") -> str:
+def _pre(block: str) -> str:
     cols = max(len(ln) for ln in block.split("\n"))
     # beyond what 4.5 pt type fits on the page (170 characters: a sentence, not a row of a table)
     # the block keeps its type and its long lines wrap
     if WIDE_OUTPUT < cols <= WIDEST_OUTPUT:
-        return f'<pre class="{cls} wide" style="--cols: {cols}">{html.escape(block)}</pre>'
-    return f'<pre class="{cls}">{html.escape(block)}</pre>'
+        return f'<pre class="output wide" style="--cols: {cols}">{html.escape(block)}</pre>'
+    return f'<pre class="output">{html.escape(block)}</pre>'
 
 
 def _printed_html(text: str, rend) -> str:
     """Printed text as HTML: a Markdown pipe table in it as a table, the other lines preformatted."""
-    lines, parts, i = text.rstrip().split("\n"), [], 0
-    while i < len(lines):
-        j = i
-        while j < len(lines) and lines[j].lstrip().startswith("|"):
-            j += 1
-        if j - i >= 2 and _PIPE_RULE.match(lines[i + 1]):
-            table = rend.render(rend.parse("\n".join(lines[i:j])))
-            parts.append(f'<div class="output table-output">{table}</div>')
-            i = j
-            continue
-        j = max(j, i + 1)
-        while j < len(lines) and not lines[j].lstrip().startswith("|"):
-            j += 1
-        block = "\n".join(lines[i:j]).strip("\n")
+    parts, pending = [], []
+
+    def flush():
+        block = "\n".join(pending).strip("\n")
         if block.strip():
             parts.append(_pre(block))
-        i = j
+        pending.clear()
+
+    for piped, run in itertools.groupby(text.rstrip().split("\n"), key=lambda ln: ln.lstrip().startswith("|")):
+        run = list(run)
+        if piped and len(run) >= 2 and _PIPE_RULE.match(run[1]):
+            flush()
+            table = rend.render(rend.parse("\n".join(run)))
+            parts.append(f'<div class="output table-output">{table}</div>')
+        else:
+            pending += run
+    flush()
     return "\n".join(parts)
 
 

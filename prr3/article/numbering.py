@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .mathml import split_tag_label
 from .notebook import Chapter
+from .xref import slug
 
 __all__ = ["Figure", "Plan", "number_equations", "number_figures", "place_tables"]
 
@@ -41,11 +42,6 @@ def _text_of(output) -> str:
     return data.get("text/plain", "") if isinstance(data.get("text/plain", ""), str) else ""
 
 
-def _slug(text: str) -> str:
-    s = re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
-    return s or "x"
-
-
 @dataclass
 class Plan:
     """First pass over one notebook: its figures, tables and equations, numbered."""
@@ -69,9 +65,9 @@ def number_equations(plan, tokens, refs):
             plan.n_equations += 1
             num, anchor = f"{ch.number}.{plan.n_equations}", f"eq-{ch.number}-{plan.n_equations}"
         else:
-            num, anchor = tag, f"eq-tag-{_slug(tag)}"
+            num, anchor = tag, f"eq-tag-{slug(tag)}"
         if label:
-            anchor = f"eq-{_slug(label)}"
+            anchor = f"eq-{slug(label)}"
             refs.eq_labels[label] = (num, anchor)
         refs.equations.setdefault(num, anchor)
         t.meta["prr3_eq"], t.meta["prr3_tex"] = (num, anchor), tex

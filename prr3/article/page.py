@@ -22,6 +22,7 @@ from pathlib import Path
 
 from ..checkout import ROOT
 from .readme import readme_section
+from .xref import slug
 
 __all__ = ["TITLE", "RUNNING_TITLE", "AUTHORS", "Appendix", "appendices", "appendix_html", "front_matter",
            "navigation", "bibliography_html", "build_note", "page_html"]
@@ -41,8 +42,8 @@ NOTE_PACKAGES = ("numpy", "scipy", "matplotlib", "contourpy", "numba", "llvmlite
                  "markdown-it-py", "mdit-py-plugins", "latex2mathml", "Pygments")
 
 ADDS = (
-    "Every figure and table regenerated from code (the Python package <code>prr3</code>) by notebooks "
-    "that are executed and checked by the tests (<code>make reproduce</code>, <code>make test</code>).",
+    "Every figure and table regenerated from code (the Python package `prr3`) by notebooks "
+    "that are executed and checked by the tests (`make reproduce`, `make test`).",
     "The conventions the paper leaves unstated pinned down: base frame, slider directions, the origin of "
     "θ, the numbering of the eight working modes.",
     "Slips in the paper found and corrected, with both numbers side by side.",
@@ -54,7 +55,7 @@ ADDS = (
     "error bars from grid refinement before two designs are ranked (chapter 9).",
     "Every assembly mode of a joint vector (up to six real solutions of the direct kinematics) and the "
     "best working mode along a path (chapter 10).",
-    "A live explorer: <code>make app</code> serves, in the browser, a menu for the architecture and "
+    "A live explorer: `make app` serves, in the browser, a menu for the architecture and "
     "sliders for the design, the working mode and the pose.",
 )
 
@@ -93,7 +94,7 @@ def appendices(docs_dir) -> list:
     out = []
     for i, p in enumerate(paths):
         m = re.search(r"^#\s+(.+?)\s*#*\s*$", p.read_text(encoding="utf-8"), re.M)
-        out.append(Appendix(chr(ord("A") + i), "appendix-" + re.sub(r"[^a-z0-9]+", "-", p.stem.lower()).strip("-"),
+        out.append(Appendix(chr(ord("A") + i), "appendix-" + slug(p.stem),
                             p, m.group(1) if m else p.name))
     return out
 
@@ -129,8 +130,7 @@ def front_matter(rend, refs, chaps, rows, readme, extra_tables, apps=()) -> str:
             '<p class="subtitle">A reproducible article, built from the executed notebooks of '
             "<code>prr3</code></p></header>",
             '<section id="introduction">', rend.render(rend.parse(intro)),
-            "<h2>What this reproduction adds</h2><ul>" + "".join(f"<li>{_chapter_links(a, refs)}</li>" for a in ADDS)
-            + "</ul>",
+            "<h2>What this reproduction adds</h2><ul>" + "".join(f"<li>{rend.inline(a)}</li>" for a in ADDS) + "</ul>",
             "</section>"]
     toc = ['<nav id="contents"><h2>Contents</h2><ul>', _toc_items(rend, chaps, apps), "</ul></nav>"]
     summary = ['<section id="replication-summary"><h2>Replication summary</h2>']
@@ -154,13 +154,6 @@ def front_matter(rend, refs, chaps, rows, readme, extra_tables, apps=()) -> str:
         summary.append("</tbody></table>")
     summary += list(extra_tables) + ["</section>"]
     return "\n".join(head + toc + summary)
-
-
-def _chapter_links(text: str, refs) -> str:
-    """``text`` (HTML) with each "chapter N" of the article a link to it."""
-    return re.sub(r"\bchapter (\d+)\b", lambda m: (f'<a class="xref" href="#{refs.chapters[int(m.group(1))]}">'
-                                                    f"{m.group(0)}</a>" if int(m.group(1)) in refs.chapters
-                                                    else m.group(0)), text)
 
 
 def _toc_items(rend, chaps, apps, plain=False) -> str:

@@ -138,9 +138,12 @@ def _drop_file_links(writer) -> None:
         annots = pg.get("/Annots")
         if not annots:
             continue
-        keep = [a for a in annots.get_object()
-                if not re.match(r"^(?!https?://)[a-z][a-z0-9+.\-]*:", str(a.get_object().get("/A", {}).get("/URI", "http:")), re.I)]
+        keep = [a for a in annots.get_object() if not _OFF_WEB_URI.match(str(a.get_object().get("/A", {}).get("/URI", "")))]
         pg[NameObject("/Annots")] = ArrayObject(keep)
+
+
+#: a link's URI with a scheme other than http(s) (file:, ...); links inside the document have no URI
+_OFF_WEB_URI = re.compile(r"^(?!https?://)[a-z][a-z0-9+.\-]*:", re.I)
 
 
 def finish_pdf(printed, out, headings=None, title: str | None = None, authors=None) -> Path:

@@ -13,11 +13,16 @@ import re
 from .bibliography import REFERENCES
 from .mathml import UnsupportedTeX, tex_to_mathml
 
-__all__ = ["Refs", "linkify", "eqref", "cite", "math_html", "plain_text"]
+__all__ = ["Refs", "linkify", "eqref", "cite", "math_html", "plain_text", "slug"]
 
 
 _GREEK = {"theta": "θ", "kappa": "κ", "gamma": "γ", "rho": "ρ", "alpha": "α", "sigma": "σ", "tau": "τ",
           "varphi": "φ", "phi": "φ", "pi": "π", "beta": "β", "varepsilon": "ε", "epsilon": "ε", "lambda": "λ"}
+
+
+def slug(text: str) -> str:
+    """``text`` as an anchor: its lower-case letters and digits, runs of anything else one ``-``."""
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "x"
 
 
 class Refs:
@@ -83,8 +88,8 @@ def linkify(text: str, refs: Refs) -> str:
             # "eq. (8c)", and each number of "eqs. (4a)–(4b)" or "Eqs. (1c) and (2c)"
             head = g["eq"] + g["es"]
             for k, part in enumerate(re.split(r"(\d+[a-z]?)", g["en"])):
-                if k % 2 == 0:
-                    out.append(html.escape(part if k else ""))
+                if k % 2 == 0:  # what separates the numbers (before the first: nothing)
+                    out.append(html.escape(part))
                     continue
                 anchor = refs.equations.get(part)
                 t = html.escape((head if k == 1 else "") + part)
