@@ -10,25 +10,19 @@ back to the contents, and every figure opens full size.
 """
 from __future__ import annotations
 
-import functools
 import html
-import http.server
 import re
-import threading
 
 import nbformat
 import pytest
 
 from prr3.article.notebook import HIDE_OUTPUT_TAG
 from prr3.article.site import build_site
-from prr3.reproduce import FIGURE_DIR, NOTEBOOK_DIR
+from prr3.reproduce import FIGURE_DIR
 
 from _chromium import page
-
-
-@pytest.fixture(scope="module")
-def article(tmp_path_factory):
-    return build_site(tmp_path_factory.mktemp("site") / "html", notebook_dir=NOTEBOOK_DIR, figure_dir=FIGURE_DIR)
+# the committed article, built once for this module, and a local server for it (base URL)
+from test_site import _png_output, article, server  # noqa: F401 (fixtures)
 
 
 def _prose(text: str) -> str:
@@ -86,7 +80,6 @@ def test_hidden_outputs_printed_tables_and_file_names_on_a_small_notebook(tmp_pa
     md.outputs = [nbformat.v4.new_output("display_data", data={"text/markdown": "| c |\n|---|\n| 3 |",
                                                                "text/plain": "| c |"})]
     _save = nbformat.v4.new_code_cell('save_figure(fig, "fig_thing", out_dir)')
-    from test_site import _png_output
     _save.outputs = [_png_output(tmp_path)]
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_markdown_cell("# One\n\nThe picture `fig_thing` and `figures/fig_thing.png`."),
@@ -106,21 +99,6 @@ def test_hidden_outputs_printed_tables_and_file_names_on_a_small_notebook(tmp_pa
 
 # ---------------------------------------------------------------------------- in Chromium
 
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
-
-
-@pytest.fixture(scope="module")
-def server(article):
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0),
-                                            functools.partial(_QuietHandler, directory=str(article.index.parent)))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}/index.html"
-    httpd.shutdown()
-    httpd.server_close()
-
-
 def _visible_links(pg, selector):
     return pg.evaluate(f"Array.from(document.querySelectorAll('{selector} a')).filter(a => "
                        "a.getBoundingClientRect().height > 0).map(a => a.getAttribute('href'))")
@@ -128,7 +106,7 @@ def _visible_links(pg, selector):
 
 def test_on_a_phone_nothing_scrolls_sideways_and_the_contents_stay_in_reach(article, server):
     with page(390, 844) as (pg, net):
-        pg.goto(server, wait_until="load")
+        pg.goto(f"{server}/index.html", wait_until="load")
         assert pg.evaluate("document.documentElement.scrollWidth") <= 390
         assert pg.evaluate("getComputedStyle(document.querySelector('nav.sidebar')).display") == "none"
         # half-way down the page the bar is still at the top of the window
@@ -150,7 +128,7 @@ def test_on_a_phone_nothing_scrolls_sideways_and_the_contents_stay_in_reach(arti
 
 def test_on_a_wide_screen_the_contents_are_a_side_bar(article, server):
     with page(1440, 900) as (pg, net):
-        pg.goto(server, wait_until="load")
+        pg.goto(f"{server}/index.html", wait_until="load")
         assert pg.evaluate("getComputedStyle(document.querySelector('nav.topbar')).display") == "none"
         pg.evaluate("window.scrollTo(0, document.body.scrollHeight * 0.7)")
         chapters = [f"#{c.anchor}" for c in article.chapters]
@@ -163,7 +141,7 @@ def test_on_a_wide_screen_the_contents_are_a_side_bar(article, server):
 
 def test_headings_are_anchors_chapters_lead_back_and_figures_open_full_size(article, server):
     with page(1100, 900) as (pg, net):
-        pg.goto(server, wait_until="load")
+        pg.goto(f"{server}/index.html", wait_until="load")
         heads = pg.evaluate("Array.from(document.querySelectorAll('section.chapter :is(h2, h3, h4)')).map(h => "
                             "[h.id, (h.querySelector('a.anchor') || {}).hash || ''])")
         assert len(heads) > 3 * len(article.chapters)
@@ -208,7 +186,7 @@ def test_printed_wide_outputs_fit_the_page_without_wrapping(article, server):
     wide = re.findall(r'<pre class="output wide" style="--cols: (\d+)">', text)
     assert len(wide) > 10 and all(88 < int(c) <= 170 for c in wide)
     with page(665, 900) as (pg, net):
-        pg.goto(server, wait_until="load")
+        pg.goto(f"{server}/index.html", wait_until="load")
         pg.emulate_media(media="print")
         boxes = pg.evaluate("Array.from(document.querySelectorAll('pre.output.wide')).map(p => "
                             "[p.scrollWidth, p.clientWidth, parseFloat(getComputedStyle(p).fontSize)])")
