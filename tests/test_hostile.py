@@ -826,13 +826,6 @@ def test_pdf_without_chromium_is_refused_before_the_site_is_built(tmp_path, monk
 
 # --- app: a busy port, and the stop signals (issue 21) ---------------------------------------------
 
-def _free_port() -> int:
-    import socket
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def test_app_on_a_busy_port_says_so_in_one_line():
     import socket
     with socket.socket() as s:
@@ -845,7 +838,8 @@ def test_app_on_a_busy_port_says_so_in_one_line():
 def _serving_app():
     """A real ``python -m prr3 app`` on a free port, once Voila listens."""
     import socket
-    port = _free_port()
+    from _appserver import free_port
+    port = free_port()
     p = Proc("app", "--port", port)
 
     def listening():
