@@ -12,8 +12,9 @@ slowest.  Budget: 0.3 s, the kernel's share of the 0.5 s on screen.
 
 **Browser** (``--browser``): starts ``python -m prr3 app`` on a free port, opens it in
 headless Chromium (the system's, through Playwright, network cut off) and measures
-(1) the first page: from the request to both pictures decoded (goal 5 s), after a warm-up
-visit and ``--settle`` seconds' pause (a user's time between starting the app and opening it), and
+(1) the first page: from the request to both pictures decoded (goal 5 s), ``--settle``
+seconds (default 15) after the app began to serve: a user's time between starting the app and
+opening it, in which the app prepares the page's kernel (``prr3.explore.voilaserver``), and
 (2) ``--updates`` map updates alternating a working-mode choice and a key press on the R
 slider (each a new design or mode: nothing cached), from the input event to the new map
 decoded on screen (goal 0.5 s; the median is quoted).  Both goals are for a quiet
@@ -66,7 +67,7 @@ def kernel(rounds: int, updates: int) -> dict:
     return {"seconds": secs, "median": med, "budget": BUDGET}
 
 
-def browser(updates: int, warm: bool = True, settle: float = 30.0) -> dict:
+def browser(updates: int, warm: bool = False, settle: float = 15.0) -> dict:
     """First page and map-update seconds of the app in headless Chromium (see the module docstring)."""
     sys.path.insert(0, str(ROOT / "tests"))
     from _appserver import free_port, wait_until_serving
@@ -86,12 +87,11 @@ def browser(updates: int, warm: bool = True, settle: float = 30.0) -> dict:
     out = {}
     try:
         wait_until_serving(url, proc)
-        if warm:  # a first visit loads numba's compiled kernels from disk into the OS cache
+        if warm:  # a visit before the timed one (which then gets a kernel of its own, not the prepared one)
             with page(1500, 1000) as (pg, _):
                 pg.goto(url, wait_until="load", timeout=300_000)
                 pg.wait_for_function(both, timeout=300_000)
-            # the time a user takes between starting the app and opening the page
-            time.sleep(settle)
+        time.sleep(settle)  # the time a user takes between starting the app and opening the page
         with page(1500, 1000) as (pg, net):
             t0 = time.perf_counter()
             pg.goto(url, wait_until="load", timeout=300_000)
@@ -139,14 +139,14 @@ def main(argv=None) -> int:
     p.add_argument("--browser", action="store_true", help="measure the app in headless Chromium instead")
     p.add_argument("--rounds", type=int, default=5, help="kernel: rounds (default 5)")
     p.add_argument("--updates", type=int, default=None, help="updates per round (default 5; --browser: 8)")
-    p.add_argument("--no-warm", action="store_true", help="--browser: no warm-up visit before the timed one")
-    p.add_argument("--settle", type=float, default=30.0, help="--browser: seconds between the warm-up visit "
-                   "and the timed one (default 30)")
+    p.add_argument("--warm", action="store_true", help="--browser: one visit before the timed one")
+    p.add_argument("--settle", type=float, default=15.0, help="--browser: seconds between the app serving "
+                   "(and the --warm visit) and the timed visit (default 15)")
     p.add_argument("--json", default=None, help="also write the results here")
     a = p.parse_args(argv)
     load0 = os.getloadavg()[0]
     if a.browser:
-        res = browser(8 if a.updates is None else a.updates, warm=not a.no_warm, settle=a.settle)
+        res = browser(8 if a.updates is None else a.updates, warm=a.warm, settle=a.settle)
     else:
         res = kernel(a.rounds, 5 if a.updates is None else a.updates)
     res.update(machine=cpu_model(), cores=os.cpu_count(), load_average=[load0, os.getloadavg()[0]])

@@ -36,6 +36,7 @@ from ..arch import get as get_architecture, names as arch_names
 from ..arch.design import PAPER_DESIGN
 from ..analysis.isotropy import ISOTROPIC_THETA
 from ..errors import Interrupted
+from .voilaserver import pool_voila_options
 from .widgets import CONTROL_WIDTH, MapExplorer, PoseExplorer, control_layout, picture_box, wrapping_box
 
 __all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve"]
@@ -251,10 +252,10 @@ def write_template(root) -> Path:
 
 def voila_command(notebook, port: int = DEFAULT_PORT, open_browser: bool = False) -> list:
     """The Voilà command line serving ``notebook`` on 127.0.0.1:``port``."""
-    # no preheated kernel: measured on 2 cores it made the first page slower (7.4 s against 6.6 s) and
-    # the first updates too (0.93 s against 0.54 s), the pool's next kernel starting beside them
-    cmd = [sys.executable, "-m", "voila", str(notebook), f"--port={int(port)}", "--Voila.ip=127.0.0.1",
-           f"--template={TEMPLATE}", "--theme=light", "--Voila.port_retries=0"]
+    # Voila through voilaserver: a kernel runs the page's notebook before the page is asked for
+    cmd = [sys.executable, "-m", "prr3.explore.voilaserver", str(notebook), f"--port={int(port)}",
+           "--Voila.ip=127.0.0.1", f"--template={TEMPLATE}", "--theme=light", "--Voila.port_retries=0",
+           *pool_voila_options()]
     if not open_browser:
         cmd.append("--no-browser")
     return cmd
