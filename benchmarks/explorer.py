@@ -17,7 +17,8 @@ seconds (default 15) after the app began to serve: a user's time between startin
 opening it, in which the app prepares the page's kernel (``prr3.explore.voilaserver``), and
 (2) ``--updates`` map updates alternating a working-mode choice and a key press on the R
 slider (each a new design or mode: nothing cached), from the input event to the new map
-decoded on screen (goal 0.5 s; the median is quoted).  Both goals are for a quiet
+decoded on screen (goal 0.5 s; the median is quoted); each waits for the last one's pose
+picture (drawn after the map) and 0.3 s more.  Both goals are for a quiet
 machine; the machine and its load average are printed beside the figures.
 
 These timings are not assertions of the test suite, which must pass on a busy machine.
@@ -116,7 +117,10 @@ def browser(updates: int, warm: bool = False, settle: float = 15.0) -> dict:
                 rec = pg.evaluate("window.__prr3")
                 secs.append((rec["changes"][0]["t"] - rec["input"]) / 1000.0)
                 print(f"update {k + 1}/{updates} ({'mode' if k % 2 == 0 else 'R'}): {secs[-1]:.3f} s", flush=True)
-                pg.wait_for_timeout(300)  # let the pose view finish before the next change
+                # the kernel draws the pose after the map: the next change waits for it, as a user
+                # looking at the new pictures would, so that no update queues behind the last one
+                pg.wait_for_function("window.__prr3.poses.length > 0", timeout=60_000, polling=10)
+                pg.wait_for_timeout(300)
             if net.blocked or net.failed or net.errors:
                 raise RuntimeError(f"the page asked the network: {net}")
         med = statistics.median(secs)

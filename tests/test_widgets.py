@@ -232,3 +232,29 @@ def test_narrow_screen_layout():
     assert v.image.layout.max_width == "100%" and v.image.layout.height == "auto"
     assert all(c.layout.max_width == "100%" for c in v.controls.values())
     assert "pre-wrap" in v.html.value
+
+
+def test_map_redrawn_on_its_last_axes_is_the_picture_of_a_new_view():
+    """A map reuses the last map's axes and colour bar (no new ticks, no new bar): the PNG is byte
+    for byte the one a new view of the same values draws, whatever came before it -- other designs,
+    modes, matrices, positions, an empty workspace, an invalid design, another architecture."""
+    def fresh(v):
+        c = v.values()
+        d = type(v.design)(**{n: c[n] for n in v.design.parameter_names()})
+        return MapExplorer(d, x=c["x"], y=c["y"], mode=c["mode"], matrix=c["matrix"]).png
+
+    v = MapExplorer()
+    steps = [dict(R=230.0), dict(mode=2), dict(matrix="B"), dict(x=20.0, y=-15.0),
+             dict(R=400.0, r=20.0, l=20.0), dict(l=200.0), dict(R=180.0, r=90.0)]
+    for values in steps:
+        before = v.figure
+        v.set(**values)
+        assert v.png == fresh(v), values
+    assert v.figure is before  # the last steps were maps after maps: the figure was reused
+    assert len(v.figure.axes) == 2  # the map and one colour bar
+    rpr = MapExplorer(prr3.RPRDesign(), mode=1)
+    rpr.set(rho_max=90.0)  # invalid (rho_min = 100): a sentence, on a new figure
+    assert rpr.text.startswith("invalid design")
+    rpr.set(rho_max=300.0)
+    rpr.set(R=210.0)
+    assert rpr.png == fresh(rpr)

@@ -8,18 +8,20 @@ from __future__ import annotations
 __all__ = ["MAP_RECORDER_JS", "NARROW_PAGE_JS"]
 
 #: A script for a browser driving the app (tests/test_app.py, benchmarks/explorer.py --browser):
-#: evaluated in the page, it starts ``window.__prr3 = {input, changes}``: ``input`` the time
+#: evaluated in the page, it starts ``window.__prr3 = {input, changes, poses}``: ``input`` the time
 #: (performance.now(), ms) of the first keydown/input/change event after it ran, ``changes`` one
-#: ``{t, w}`` per new picture of the map, once decoded (``w`` its natural width, 0 if it failed).
+#: ``{t, w}`` per new picture of the map, once decoded (``w`` its natural width, 0 if it failed),
+#: ``poses`` the same for the picture of the pose (drawn after the map: the kernel's last work).
 MAP_RECORDER_JS = """() => {
-  window.__prr3 = {input: null, changes: []};
-  const img = document.querySelector('img.prr3-map-image');
-  if (window.__prr3_img !== img) {  // a new picture (the architecture menu rebuilds the views)
-    window.__prr3_img = img;
+  window.__prr3 = {input: null, changes: [], poses: []};
+  for (const [cls, key] of [['prr3-map-image', 'changes'], ['prr3-pose-image', 'poses']]) {
+    const img = document.querySelector('img.' + cls);
+    if (img.__prr3_watched) continue;  // a new picture when the architecture menu rebuilds the views
+    img.__prr3_watched = true;
     new MutationObserver(() => {
       const rec = window.__prr3;
-      img.decode().then(() => rec.changes.push({t: performance.now(), w: img.naturalWidth}),
-                        () => rec.changes.push({t: performance.now(), w: 0}));
+      img.decode().then(() => rec[key].push({t: performance.now(), w: img.naturalWidth}),
+                        () => rec[key].push({t: performance.now(), w: 0}));
     }).observe(img, {attributes: true, attributeFilter: ['src']});
   }
   if (!window.__prr3_armed) {

@@ -35,7 +35,8 @@ from matplotlib.figure import Figure
 
 from .. import checks
 from ..arch.design import PAPER_DESIGN
-from .explorer import EXPLORER_N_THETA, EXPLORER_STEP, LIVE_BOUNDARY_STEP, draw_map, draw_pose, explorer_loci
+from .explorer import (EXPLORER_N_THETA, EXPLORER_STEP, LIVE_BOUNDARY_STEP, draw_map, draw_pose, empty_workspace,
+                       explorer_loci)
 from ..analysis.isotropy import ISOTROPIC_THETA
 from ..analysis.orientation import MATRICES
 from ..plotting import sign_label
@@ -151,6 +152,12 @@ class _View:
     def _changed(self, change):
         self.refresh()
 
+    def _canvas(self):
+        """A new figure and its axes to draw the next picture into."""
+        fig = Figure(figsize=self.figsize, dpi=100)  # no layout engine: it costs ~50 ms a frame
+        fig.subplots_adjust(**self.margins)
+        return fig, fig.add_subplot()
+
     @property
     def controls(self) -> dict:
         """The control widgets by parameter name."""
@@ -169,9 +176,7 @@ class _View:
     def refresh(self):
         """Redraw from the current control values."""
         t0 = time.perf_counter()
-        fig = Figure(figsize=self.figsize, dpi=100)  # no layout engine: it costs ~50 ms a frame
-        fig.subplots_adjust(**self.margins)
-        ax = fig.add_subplot()
+        fig, ax = self._canvas()
         try:
             self.text = self.draw(ax, **self.values())
         except _InvalidDesign as e:  # sliders can make an invalid design (e.g. rho_min >= rho_max): say so
@@ -293,12 +298,41 @@ class MapExplorer(_DesignView):
             self._controls["R"].value = R0
         return out
 
+    _frame = None  # (figure, axes) of the last map, whose axes and colour bar the next one reuses
+
+    def _loci(self, values: dict):
+        """The loci of these control values (cached by design and mode), and the values left."""
+        design, v = self._design_of(dict(values))
+        return explorer_loci(design, v["mode"], step=self.step, n_theta=self.n_theta), v
+
+    def _canvas(self):
+        # a new figure costs its axes' ticks and the colour bar again (about a quarter of an update):
+        # the last map's are reused when the next picture is a map too (not a sentence)
+        frame, self._frame = self._frame, None
+        try:
+            is_map = frame is not None and empty_workspace(self._loci(self.values())[0]) is None
+        except _InvalidDesign:
+            is_map = False
+        if not is_map:
+            return super()._canvas()
+        fig, ax = frame
+        for kind in ("collections", "lines", "texts", "patches"):  # a contour set takes its labels along
+            for art in list(getattr(ax, kind)):
+                art.remove()
+        # back to the position before the last drawing fitted the axes to its aspect ratio: the level
+        # labels are placed in screen space, as on a new figure
+        ax.set_position(ax.get_position(original=True), which="active")
+        return fig, ax
+
     def draw(self, ax, **values) -> str:
         """Draw the map for these values (matrix, mode, x, y and the design's lengths) into ``ax``
         (loci cached by design); return the text."""
-        design, v = self._design_of(dict(values))
-        loci = explorer_loci(design, v["mode"], step=self.step, n_theta=self.n_theta)
-        self.report = draw_map(ax, loci, v["matrix"], v["mode"], v["x"], v["y"], boundary_step=LIVE_BOUNDARY_STEP)
+        loci, v = self._loci(values)
+        has_bar = len(ax.figure.axes) > 1  # a reused map's colour bar (the same colours and 0..1 scale)
+        self.report = draw_map(ax, loci, v["matrix"], v["mode"], v["x"], v["y"], colorbar=not has_bar,
+                               boundary_step=LIVE_BOUNDARY_STEP)
+        if self.report.note is None:
+            self._frame = (ax.figure, ax)
         return self.report.text()
 
 
