@@ -31,6 +31,7 @@ import math
 import time
 
 import ipywidgets as w
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .. import checks
@@ -155,6 +156,9 @@ class _View:
     def _canvas(self):
         """A new figure and its axes to draw the next picture into."""
         fig = Figure(figsize=self.figsize, dpi=100)  # no layout engine: it costs ~50 ms a frame
+        # an Agg canvas of its own: savefig would make a new one, and a new renderer, on every call, and a
+        # renderer keeps the parsed mathtext and the text metrics of the titles and ticks drawn before
+        FigureCanvasAgg(fig)
         fig.subplots_adjust(**self.margins)
         return fig, fig.add_subplot()
 

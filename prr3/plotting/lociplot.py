@@ -94,7 +94,9 @@ def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip
         verts = np.concatenate(polys)
         codes = np.concatenate([[MPath.MOVETO] + [MPath.LINETO] * (len(p) - 2) + [MPath.CLOSEPOLY] for p in polys])
         patch = PathPatch(MPath(verts, codes), transform=ax.transData, fc="none", ec="none")
-        ax.add_patch(patch)
+        # a clip path, not data: add_patch would also widen the data limits by the path's Bezier
+        # extents (30 ms a live map), and every caller sets the limits itself
+        ax.add_artist(patch)
         for art in clip:
             art.set_clip_path(patch)
     return lines
