@@ -2,8 +2,8 @@
 
 ``prr3 app`` runs Voilà through this module.  Voilà's pre-heated kernel (its
 ``--preheat_kernel`` option) runs the page's notebook before anybody asks for it,
-so the first page only waits for the browser (measured on 2 cores: about 3 s, against
-6 to 8 s when the kernel starts at the request).  Voilà refills its pool
+so the first page only waits for the browser (measured on 2 cores: 3.3 to 3.7 s, against
+6.6 to 9.8 s when the kernel starts at the request).  Voilà refills its pool
 ``fill_delay`` seconds after a page takes the kernel, and a page that arrives in
 the meantime waits for the refill's delay to run out before the kernel even starts.
 
@@ -11,8 +11,7 @@ Two changes, made on the kernel-manager class Voilà builds (Voilà 0.5, pinned)
 
 * the refill comes :data:`REFILL_DELAY` seconds after a page takes the kernel, not 1 s:
   on two cores a kernel starting (imports, the loci, both pictures: about 4 s of one core)
-  beside the page the user has just opened slowed its first page from about 3 s to 5.7 s
-  and its map updates from about 0.55 s to 0.85 s (median);
+  beside the page the user has just opened slowed its first page to 5.7 s;
 * a page uses the pool only once the refill has begun (its delay is over); before that it
   starts its own kernel, as Voilà does without a pool, instead of waiting out the delay.
 """
