@@ -15,6 +15,8 @@
   over drawn lines (``PRR3_STRICT_LINES``), in a run of ``notebooks/`` alone too.
 * Hidden files and the temporaries of :func:`prr3.files.atomic_path` are never
   collected: a run killed in the middle of a save cannot break collection.
+* A notebook cell that fails with output on stderr shows that output in the report (nbval
+  only says that a stream was unexpected).
 """
 from __future__ import annotations
 
@@ -165,3 +167,16 @@ def pytest_runtest_setup(item):
         os.environ[REDIRECT_ENV] = str(_state["base"] / path.stem)
     elif "base" in _state:
         os.environ[REDIRECT_ENV] = str(_state["base"] / "_session")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    # nbval says a cell printed to stderr unexpectedly but not what: show it, so that a failure
+    # seen once (on a busy machine) names its cause
+    outcome = yield
+    rep = outcome.get_result()
+    outs = getattr(item, "test_outputs", None) if rep.when == "call" and rep.failed else None
+    if outs:
+        err = "".join(o.get("text", "") for o in outs if o.get("output_type") == "stream" and o.get("name") == "stderr")
+        if err:
+            rep.sections.append(("the cell's standard error", err[-4000:]))
