@@ -5,7 +5,8 @@
 
 **Kernel** (default): one update is what a user of ``MapExplorer`` (notebook 07,
 ``python -m prr3 app``) waits for after moving a design slider: the loci of the mode on
-the whole grid recomputed (nothing cached), the map drawn and rendered to PNG.  Each
+the whole grid recomputed (nothing cached or prepared: a jump to a new design), the map
+drawn and rendered to PNG.  Each
 round makes ``--updates`` of them in one process (``MapExplorer.time_updates``); the
 figure quoted is the median over every update of every round, beside the fastest and
 slowest.  Budget: 0.3 s, the kernel's share of the 0.5 s on screen.
@@ -16,10 +17,14 @@ headless Chromium (the system's, through Playwright, network cut off) and measur
 seconds (default 15) after the app began to serve: a user's time between starting the app and
 opening it, in which the app prepares the page's kernel (``prr3.explore.voilaserver``), and
 (2) ``--updates`` map updates alternating a working-mode choice and a key press on the R
-slider (each a new design or mode: nothing cached), from the input event to the new map
+slider (each a design or mode not shown before), from the input event to the new map
 decoded on screen (goal 0.5 s; the median is quoted); each waits for the last one's pose
 picture (drawn after the map) and 0.3 s more.  Both goals are for a quiet
 machine; the machine and its load average are printed beside the figures.
+
+Those changes are one step away, so the app has prepared their maps while the page was idle
+(``prr3.explore.idle``).  The baseline, measured next in the same run (``--no-baseline``
+skips it), is the app started with ``--no-prepare``, which computes every map on the change.
 
 These timings are not assertions of the test suite, which must pass on a busy machine.
 """
@@ -68,7 +73,7 @@ def kernel(rounds: int, updates: int) -> dict:
     return {"seconds": secs, "median": med, "budget": BUDGET}
 
 
-def browser(updates: int, warm: bool = False, settle: float = 15.0) -> dict:
+def browser(updates: int, warm: bool = False, settle: float = 15.0, prepare: bool = True) -> dict:
     """First page and map-update seconds of the app in headless Chromium (see the module docstring)."""
     sys.path.insert(0, str(ROOT / "tests"))
     from _appserver import free_port, wait_until_serving
@@ -79,7 +84,9 @@ def browser(updates: int, warm: bool = False, settle: float = 15.0) -> dict:
     if why:
         raise RuntimeError(f"--browser: {why}")
     port = free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "prr3", "app", "--port", str(port)], stdout=subprocess.DEVNULL,
+    print(f"the app {'preparing the next maps' if prepare else 'with --no-prepare (baseline)'}:", flush=True)
+    proc = subprocess.Popen([sys.executable, "-m", "prr3", "app", "--port", str(port)]
+                            + ([] if prepare else ["--no-prepare"]), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
     both = ("(() => { const m = document.querySelector('img.prr3-map-image'),"
@@ -146,11 +153,18 @@ def main(argv=None) -> int:
     p.add_argument("--warm", action="store_true", help="--browser: one visit before the timed one")
     p.add_argument("--settle", type=float, default=15.0, help="--browser: seconds between the app serving "
                    "(and the --warm visit) and the timed visit (default 15)")
+    p.add_argument("--no-baseline", dest="baseline", action="store_false",
+                   help="--browser: skip the baseline run of the app with --no-prepare")
     p.add_argument("--json", default=None, help="also write the results here")
     a = p.parse_args(argv)
     load0 = os.getloadavg()[0]
     if a.browser:
-        res = browser(8 if a.updates is None else a.updates, warm=a.warm, settle=a.settle)
+        n = 8 if a.updates is None else a.updates
+        res = browser(n, warm=a.warm, settle=a.settle)
+        if a.baseline:
+            res["baseline"] = base = browser(n, warm=a.warm, settle=a.settle, prepare=False)
+            print(f"map update median: {res['update_median']:.3f} s prepared, {base['update_median']:.3f} s "
+                  f"with --no-prepare; first page {res['first_page']:.2f} s and {base['first_page']:.2f} s")
     else:
         res = kernel(a.rounds, 5 if a.updates is None else a.updates)
     res.update(machine=cpu_model(), cores=os.cpu_count(), load_average=[load0, os.getloadavg()[0]])

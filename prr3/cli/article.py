@@ -62,10 +62,13 @@ def _app_arguments(q):
     q.add_argument("--port", type=arg(checks.integer, "port", 1, 65535), default=8866,
                    help="TCP port on 127.0.0.1 (default 8866)")
     q.add_argument("--open", action="store_true", help="open the page in the default browser")
+    q.add_argument("--no-prepare", dest="prepare", action="store_false",
+                   help="do not compute the maps one slider step away while a page is idle "
+                        "(less CPU for each open page, slower map updates)")
     add_design(q)
 
 
 @command("app", "serve the live explorer (Voila) on http://127.0.0.1:PORT/", _app_arguments)
 def _cmd_app(a):
     from ..explore.app import serve
-    return serve(design(a), port=a.port, open_browser=a.open)
+    return serve(design(a), port=a.port, open_browser=a.open, prepare=a.prepare)

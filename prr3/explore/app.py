@@ -36,8 +36,9 @@ from ..arch import get as get_architecture, names as arch_names
 from ..arch.design import PAPER_DESIGN
 from ..analysis.isotropy import ISOTROPIC_THETA
 from ..errors import Interrupted
+from .controls import CONTROL_WIDTH, control_layout, picture_box, wrapping_box
 from .voilaserver import pool_voila_options
-from .widgets import CONTROL_WIDTH, MapExplorer, PoseExplorer, control_layout, picture_box, wrapping_box
+from .widgets import MapExplorer, PoseExplorer
 
 __all__ = ["DEFAULT_PORT", "ExplorerApp", "app_notebook", "write_template", "voila_command", "serve"]
 
@@ -71,6 +72,8 @@ class ExplorerApp:
                          follows ``sqrt(2) r`` unless the design sets another value.
     x, y : float         initial position of P, mm.   theta : float   rad (default pi/3; shown in degrees).
     mode : int           initial working mode.   matrix : {"A_bar", "B", "K_bar"}
+    prepare : bool       compute the maps one step away while the page is idle (see
+                         :class:`prr3.explore.widgets.MapExplorer`).
 
     The architecture menu (3-PRR, 3-RPR, 3-RRR) rebuilds the views for the chosen
     architecture: its design sliders (its parameters; the last values used for it, or its
@@ -90,8 +93,9 @@ class ExplorerApp:
     """
 
     def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0,
-                 theta: float = ISOTROPIC_THETA, mode: int = 1, matrix: str = "A_bar"):
+                 theta: float = ISOTROPIC_THETA, mode: int = 1, matrix: str = "A_bar", prepare: bool = True):
         import ipywidgets as w
+        self._prepare = bool(prepare)
 
         self._w = w
         self._last = {}  # architecture name -> its design sliders' last values
@@ -131,7 +135,7 @@ class ExplorerApp:
     def _build(self, design, x, y, theta, mode, matrix):
         """Make the views of ``design`` (theta in rad) and put their controls into the panel."""
         w = self._w
-        self.map = _MapView(design, x, y, mode, matrix)
+        self.map = _MapView(design, x, y, mode, matrix, prepare=self._prepare)
         self.pose = _PoseView(design, x, y, theta, mode)
         # the map's controls are the ones shown; the pose view follows them.  The map is the
         # slow view (its loci are recomputed on a change of design or mode): its own observer
@@ -206,8 +210,9 @@ class ExplorerApp:
             self._syncing = False
 
 
-def app_notebook(design=PAPER_DESIGN):
-    """The notebook Voilà serves: a title, a line of help and one cell showing :class:`ExplorerApp`."""
+def app_notebook(design=PAPER_DESIGN, prepare: bool = True):
+    """The notebook Voilà serves: a title, a line of help and one cell showing :class:`ExplorerApp`
+    (``prepare``: its argument)."""
     import nbformat
     nb = nbformat.v4.new_notebook()
     L = "None" if math.isclose(design.L, math.sqrt(2.0) * design.r) else repr(float(design.L))
@@ -223,7 +228,7 @@ def app_notebook(design=PAPER_DESIGN):
             f"import prr3\nfrom prr3.explore.app import ExplorerApp\n"
             f"app = ExplorerApp(prr3.{type(design).__name__}("
             + ", ".join(f"{n}={float(getattr(design, n))!r}" for n in design.parameter_names())
-            + f", L={L}))\napp.widget"),
+            + f", L={L}){'' if prepare else ', prepare=False'})\napp.widget"),
     ]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     return nb
@@ -301,7 +306,7 @@ def _stop_orphans(seen: dict) -> None:
             pass
 
 
-def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = False) -> int:
+def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = False, prepare: bool = True) -> int:
     """Serve the explorer on ``http://127.0.0.1:port/`` until Voilà stops; return its status.
 
     A stop signal (Ctrl-C, SIGTERM, SIGHUP) stops Voilà too and is raised, once it has stopped,
@@ -313,6 +318,7 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
     design : any prr3 design   the initial design.
     port : int          TCP port on 127.0.0.1 (1..65535).
     open_browser : bool open the page in the default browser.
+    prepare : bool      compute the maps one step away while a page is idle (:class:`ExplorerApp`).
     """
     import importlib.util
     if importlib.util.find_spec("voila") is None:
@@ -321,7 +327,7 @@ def serve(design=PAPER_DESIGN, port: int = DEFAULT_PORT, open_browser: bool = Fa
     _check_port_free(port)
     with tempfile.TemporaryDirectory(prefix="prr3-app-") as tmp:
         nb_path = Path(tmp) / "prr3-explorer.ipynb"
-        nbformat.write(app_notebook(design), nb_path)
+        nbformat.write(app_notebook(design, prepare), nb_path)
         write_template(Path(tmp) / "jupyter")
         env = dict(os.environ)
         env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(Path(tmp) / "jupyter"), env.get("JUPYTER_PATH")) if p)

@@ -31,11 +31,12 @@ from ..motion.jacobians import inverse_conditions, jacobians
 from ..analysis.loci import Loci, position_grid
 from ..analysis.orientation import MATRICES, best_over_theta
 from ..plotting import draw_base, plot_loci, sign_label
-from ..plotting.lociplot import BOUNDARY_STEP
+from ..plotting.lociplot import BOUNDARY_STEP, boundary_for_view
 from ..plotting.sketch import draw, label_pose
 
 __all__ = ["EXPLORER_STEP", "EXPLORER_N_THETA", "LIVE_BOUNDARY_STEP", "MATRIX_LABELS", "PoseReport", "pose_report",
-           "draw_pose", "explorer_loci", "PositionReport", "position_report", "draw_map", "empty_workspace"]
+           "draw_pose", "explorer_loci", "PositionReport", "position_report", "draw_map", "empty_workspace",
+           "prepare_map"]
 
 #: Grid step (mm) of the explorer's maps: 101 x 101 positions for the paper's design.
 EXPLORER_STEP = 10.0
@@ -166,7 +167,7 @@ def draw_pose(ax, design, x: float, y: float, theta: float, mode: int,
 
 
 _CACHE: OrderedDict = OrderedDict()
-_CACHE_SIZE = 16
+_CACHE_SIZE = 32  # a live view prepares the designs one step away and the other modes (3-PRR: 14)
 
 
 def explorer_loci(design, mode: int, step: float = EXPLORER_STEP,
@@ -175,7 +176,7 @@ def explorer_loci(design, mode: int, step: float = EXPLORER_STEP,
 
     The three matrices come together (one call of :func:`prr3.compute_loci`);
     the result equals ``compute_loci(design, position_grid(design, step), (mode,), n_theta)``;
-    the last 16 (design, mode, step, n_theta) are kept, so that changing the
+    the last 32 (design, mode, step, n_theta) are kept, so that changing the
     matrix or the marked position does not recompute anything.
 
     Parameters
@@ -196,6 +197,20 @@ def explorer_loci(design, mode: int, step: float = EXPLORER_STEP,
     _CACHE[key] = loci
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)
+    return loci
+
+
+def prepare_map(design, mode: int, step: float = EXPLORER_STEP, n_theta: int = EXPLORER_N_THETA,
+                boundary_step: float = LIVE_BOUNDARY_STEP) -> Loci:
+    """Compute and cache what :func:`draw_map` of this design and mode will need, without drawing:
+    the loci (:func:`explorer_loci`) and the workspace boundary over the map's view.
+
+    A live view calls it in idle time for the designs a user may ask for next, so that their
+    maps are drawn without computing.
+    """
+    loci = explorer_loci(design, mode, step=step, n_theta=n_theta)
+    if empty_workspace(loci) is None:
+        boundary_for_view(design, loci.grid, loci.reachable, boundary_step)
     return loci
 
 

@@ -25,6 +25,7 @@ one sentence, in the picture and in the text.
 """
 from __future__ import annotations
 
+import functools
 import html
 import io
 import math
@@ -34,98 +35,24 @@ import ipywidgets as w
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .. import checks
 from ..arch.design import PAPER_DESIGN
+from .controls import (CONTROL_WIDTH, control_layout, design_ranges, design_sliders, matrix_dropdown,
+                       mode_dropdown, mode_options, picture_box, position_sliders, theta_slider, wrapping_box)
 from .explorer import (EXPLORER_N_THETA, EXPLORER_STEP, LIVE_BOUNDARY_STEP, draw_map, draw_pose, empty_workspace,
-                       explorer_loci)
+                       explorer_loci, prepare_map)
+from .idle import IdleWork
 from ..analysis.isotropy import ISOTROPIC_THETA
 from ..analysis.orientation import MATRICES
-from ..plotting import sign_label
 
 __all__ = ["mode_options", "design_ranges", "PoseExplorer", "MapExplorer", "explorer", "control_layout",
            "CONTROL_WIDTH"]
 
-_STYLE = {"description_width": "70px"}
-#: Width of one control, px (at most the width of the screen).
-CONTROL_WIDTH = 340
-#: Design sliders run from this fraction of the architecture's default value ...
-RANGE_LOW = 0.1
-#: ... to this multiple of it (mm, within prr3.checks' length limits, widened to hold the value).
-RANGE_HIGH = 2.5
-#: Step of the design sliders, mm.
-DESIGN_STEP = 5.0
-
-
-def control_layout():
-    """The layout of one control: CONTROL_WIDTH px wide, never wider than its container."""
-    return w.Layout(width=f"{CONTROL_WIDTH}px", max_width="100%")
-
-
-def mode_options(design=PAPER_DESIGN):
-    """Dropdown options ``[("1 (+++)", 1), ...]`` of the design's working modes (3-PRR: eight)."""
-    return [(f"{k} ({sign_label(k)})", k) for k in design.architecture.modes]
-
-
-def _float(value, lo, hi, step, desc, fmt=".1f"):
-    return w.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc, readout_format=fmt,
-                         continuous_update=False, style=_STYLE, layout=control_layout())
-
-
-def design_ranges(design_class) -> dict:
-    """Slider range ``{name: (lo, hi)}`` (mm) of each length parameter of a design class.
-
-    From ``RANGE_LOW`` to ``RANGE_HIGH`` times the architecture's default value, rounded
-    to the slider step and kept within :data:`prr3.checks.LENGTH_MIN` .. ``LENGTH_MAX``
-    (3-PRR: R 20..500, r 10..250, l 20..500 mm).
-    """
-    defaults = design_class().parameters
-    out = {}
-    for name in design_class.parameter_names():
-        v = float(defaults[name])
-        lo = max(checks.LENGTH_MIN, DESIGN_STEP * round(RANGE_LOW * v / DESIGN_STEP))
-        hi = min(checks.LENGTH_MAX, DESIGN_STEP * round(RANGE_HIGH * v / DESIGN_STEP))
-        out[name] = (lo, hi)
-    return out
-
-
-def _design_sliders(design):
-    out = {}
-    for name, (lo, hi) in design_ranges(type(design)).items():
-        v = float(getattr(design, name))
-        out[name] = _float(v, min(lo, v), max(hi, v), DESIGN_STEP, f"{name} (mm)")
-    return out
-
-
-def _position_sliders(design, x, y):
-    wd = design.architecture.extent(design)
-    x, y = float(x), float(y)
-    return {"x": _float(x, min(-wd, x), max(wd, x), 1.0, "x (mm)"),
-            "y": _float(y, min(-wd, y), max(wd, y), 1.0, "y (mm)")}
-
-
-def _theta_slider(theta):
-    """The orientation slider, in degrees (-180..180); the views convert to radians."""
-    return _float(math.degrees(float(checks.angle("theta", theta))), -180.0, 180.0, 0.5, "\u03b8 (\u00b0)")
-
-
-def _mode_dropdown(design, mode):
-    return w.Dropdown(options=mode_options(design), value=int(mode), description="mode", style=_STYLE,
-                      layout=control_layout())
+#: The kernel's one queue of idle work: the map a user shows last prepares its neighbours
+IDLE = IdleWork()
 
 
 class _InvalidDesign(ValueError):
     """The control values make no design of the architecture (its own check refused them)."""
-
-
-def picture_box(image, text) -> w.VBox:
-    """A picture with its text below: as wide as the picture, at most the width of the screen."""
-    return w.VBox([image, text], layout=w.Layout(flex="0 1 auto", min_width="0", max_width="100%"))
-
-
-def wrapping_box(children, **layout) -> w.Box:
-    """A row of ``children`` that wraps onto the next line when the screen is too narrow."""
-    return w.Box(children, layout=w.Layout(display="flex", flex_flow="row wrap", align_items="flex-start",
-                                           max_width="100%", **layout))
 
 
 class _View:
@@ -240,10 +167,10 @@ class PoseExplorer(_DesignView):
     def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0,
                  theta: float = ISOTROPIC_THETA, mode: int = 1):
         self._init_design(design)
-        c = _position_sliders(design, x, y)
-        c["theta"] = _theta_slider(theta)
-        c["mode"] = _mode_dropdown(design, mode)
-        c.update(_design_sliders(design))
+        c = position_sliders(design, x, y)
+        c["theta"] = theta_slider(theta)
+        c["mode"] = mode_dropdown(design, mode)
+        c.update(design_sliders(design))
         self._build(c)
 
     def draw(self, ax, **values) -> str:
@@ -261,6 +188,8 @@ class MapExplorer(_DesignView):
     ----------
     design : any prr3 design;  x, y : float (mm);  mode : int;  matrix : {"A_bar", "B", "K_bar"}
     step : float     grid step, mm (default 10).   n_theta : int   coarse theta samples (default 36).
+    prepare : bool   in an event loop (a kernel), compute the maps :meth:`next_maps` names while
+                     the view is idle (:mod:`prr3.explore.idle`), so that they are drawn without computing.
 
     Attributes
     ----------
@@ -272,16 +201,16 @@ class MapExplorer(_DesignView):
     margins = dict(left=0.13, right=0.99, bottom=0.1, top=0.88)
 
     def __init__(self, design=PAPER_DESIGN, x: float = 0.0, y: float = 0.0, mode: int = 1,
-                 matrix: str = "A_bar", step: float = EXPLORER_STEP, n_theta: int = EXPLORER_N_THETA):
+                 matrix: str = "A_bar", step: float = EXPLORER_STEP, n_theta: int = EXPLORER_N_THETA,
+                 prepare: bool = True):
         if matrix not in MATRICES:
             raise ValueError(f"matrix must be one of {', '.join(MATRICES)}, got {matrix!r}")
         self._init_design(design)
-        self.step, self.n_theta = float(step), int(n_theta)
-        c = {"matrix": w.Dropdown(options=[("\u0100 (A_bar)", "A_bar"), ("B", "B"), ("K\u0304 (K_bar)", "K_bar")],
-                                  value=matrix, description="matrix", style=_STYLE, layout=control_layout()),
-             "mode": _mode_dropdown(design, mode)}
-        c.update(_position_sliders(design, x, y))
-        c.update(_design_sliders(design))
+        self.step, self.n_theta, self.prepare = float(step), int(n_theta), bool(prepare)
+        c = {"matrix": matrix_dropdown(matrix),
+             "mode": mode_dropdown(design, mode)}
+        c.update(position_sliders(design, x, y))
+        c.update(design_sliders(design))
         self._build(c)
 
     def time_updates(self, n: int = 5, dR: float = 5.0) -> list:
@@ -327,6 +256,55 @@ class MapExplorer(_DesignView):
         # labels are placed in screen space, as on a new figure
         ax.set_position(ax.get_position(original=True), which="active")
         return fig, ax
+
+    _last_step = None  # (design parameter, +1 or -1) of the last change of a design slider
+
+    def _changed(self, change):
+        name = next((n for n, c in self._controls.items() if c is change["owner"]), None)
+        if name in self.design.parameter_names() and change["new"] != change["old"]:
+            self._last_step = (name, 1 if change["new"] > change["old"] else -1)
+        super()._changed(change)
+
+    def refresh(self):
+        super().refresh()
+        if not self.prepare:
+            return
+        # in a kernel, while the user looks at this map: the ones a next change may ask for
+        IDLE.replace(functools.partial(prepare_map, d, m, self.step, self.n_theta) for d, m in self.next_maps())
+
+    def next_maps(self):
+        """(design, mode) of the maps a user is likely to ask for next, likeliest first.
+
+        One more step of the design slider moved last, in the same direction; the design's
+        other modes, nearest first; one step of each design slider either way.  Designs the
+        sliders cannot reach or that are invalid are left out.  A generator: idle work takes
+        one at a time.
+        """
+        values = self.values()
+        try:
+            design, v = self._design_of(dict(values))
+        except _InvalidDesign:
+            return
+        mode = v["mode"]
+        steps = [(n, s) for n in design.parameter_names() for s in (1, -1)]
+        if self._last_step in steps:
+            steps.remove(self._last_step)
+            yield from self._stepped(values, *self._last_step)
+        modes = [m for m in design.architecture.modes if m != mode]
+        for m in sorted(modes, key=lambda m: (abs(m - mode), m)):
+            yield design, m
+        for n, s in steps:
+            yield from self._stepped(values, n, s)
+
+    def _stepped(self, values, name, sign):
+        c = self._controls[name]
+        value = c.value + sign * c.step
+        if c.min <= value <= c.max:
+            try:
+                design, v = self._design_of({**values, name: value})
+            except _InvalidDesign:
+                return
+            yield design, v["mode"]
 
     def draw(self, ax, **values) -> str:
         """Draw the map for these values (matrix, mode, x, y and the design's lengths) into ``ax``

@@ -20,7 +20,8 @@ from ..arch.design import Design
 from .placement import upright_clabels
 from .poseplot import draw_base, sign_label
 
-__all__ = ["LEVELS", "true_boundary", "plot_loci", "label_loci", "plot_region", "loci_figure", "design_title"]
+__all__ = ["LEVELS", "true_boundary", "boundary_for_view", "plot_loci", "label_loci", "plot_region", "loci_figure",
+           "design_title"]
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
@@ -62,10 +63,26 @@ def _zoom_to_workspace(ax, loci, pad: float = 0.06):
 BOUNDARY_STEP = 2.0
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=32)  # a live view prepares a dozen designs ahead
 def _boundary(design: Design, extent: tuple, step: float = BOUNDARY_STEP):
     from ..analysis.boundary import boundary_curves
     return boundary_curves(design, extent=extent, step=step)
+
+
+def boundary_for_view(design: Design, grid, reachable, step: float = BOUNDARY_STEP):
+    """The exact boundary curves :func:`true_boundary` draws over the zoomed view of ``grid``
+    (cached by design, view and step), or None where the architecture has no exact boundary.
+
+    Returns
+    -------
+    list of (n, 2) arrays (mm) or None
+    """
+    if not _has_exact_boundary(design):
+        return None
+    box = _zoom_box(grid, reachable)
+    # a little beyond the view so that the contour closes
+    return _boundary(design, tuple(round(v, 6) for v in (box[0] - 20, box[1] + 20, box[2] - 20, box[3] + 20)),
+                     float(step))
 
 
 def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip=(), step: float = BOUNDARY_STEP):
@@ -77,13 +94,10 @@ def true_boundary(ax, design: Design, grid, reachable, color="0.2", lw=1.2, clip
     """
     from matplotlib.patches import PathPatch
     from matplotlib.path import Path as MPath
-    if not _has_exact_boundary(design):  # the edge of the reachable grid nodes, as a contour
+    curves = boundary_for_view(design, grid, reachable, step)
+    if curves is None:  # the edge of the reachable grid nodes, as a contour
         X, Y = grid.mesh()
         return ax.contour(X, Y, np.asarray(reachable, dtype=float), levels=[0.5], colors=color, linewidths=lw)
-    box = _zoom_box(grid, reachable)
-    # a little beyond the view so that the contour closes
-    curves = _boundary(design, tuple(round(v, 6) for v in (box[0] - 20, box[1] + 20, box[2] - 20, box[3] + 20)),
-                       float(step))
     lines = []
     polys = []
     for c in curves:
