@@ -54,10 +54,11 @@ def test_next_maps_likeliest_first(design):
     R, r, step = design.R, design.r, v.controls["R"].step
     modes = [m for d, m in first if d == v._design_of(v.values())[0]]
     assert modes == [2, 4, 1, 5, 6, 7, 8]  # nearest first, the lower one of a tie first
+    assert [m for _, m in first[:2]] == [2, 4] and {d.R for d, _ in first[2:4]} == {R + step, R - step}
     v.set(r=r + step)  # the last design change: r one step up
     nxt = list(v.next_maps())
     assert nxt[0][0].r == r + 2 * step and nxt[0][1] == 3
-    stepped = {(d.R, d.r, d.l) for d, m in nxt[1 + 7:]}
+    stepped = {(d.R, d.r, d.l) for d, m in nxt[3:8]}
     assert (R + step, r + step, design.l) in stepped and (R - step, r + step, design.l) in stepped
     assert (R, r, design.l) in stepped  # r one step back
     assert len(nxt) == 1 + 7 + 5
@@ -84,7 +85,7 @@ def test_a_prepared_map_is_drawn_without_computing(design, monkeypatch):
         v = MapExplorer(design, mode=1)
         v.set(R=design.R + v.controls["R"].step)
         await _until_idle(IDLE)
-        assert IDLE.done == len(list(v.next_maps()))
+        assert IDLE.done == 2 * len(list(v.next_maps()))  # the loci, then the boundary
         before = dict(calls)
         v.set(R=design.R + 2 * v.controls["R"].step)  # the continued step
         v.set(R=design.R + v.controls["R"].step)  # back: drawn before

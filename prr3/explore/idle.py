@@ -3,8 +3,10 @@
 A view hands :class:`IdleWork` the tasks worth doing before the next change (e.g. the loci of the
 designs one slider step away) with :meth:`IdleWork.replace`.  They run one at a time on the event
 loop the call was made from, which in a Jupyter or Voilà kernel is the loop that also reads the
-kernel's messages: a short pause before each task lets a message that has arrived be handled first,
-so a user's change waits at most for the task under way, never for the whole list.  The next
+kernel's messages.  A message takes several turns of that loop to reach its handler (ipykernel 7
+passes it from its shell-channel thread through an in-process socket), and a task due at every
+turn would run at each of them: the pause between two tasks is long enough for a message that
+came in to be handled first, so a user's change waits at most for the task under way.  The next
 ``replace`` drops what is left.  Where no event loop runs (a script, the tests calling a view's
 ``refresh``), nothing is scheduled and the views compute what they need when they need it.
 """
@@ -24,10 +26,12 @@ class IdleWork:
     delay : float
         s after :meth:`replace` before the first task (the picture just drawn is sent and shown first).
     pause : float
-        s between two tasks: the loop handles the messages that came in meanwhile.
+        s between two tasks, in which the loop waits for input: the shell-channel thread (which
+        needs the interpreter, held by a compiled kernel during a task) forwards a message that
+        came in, and the loop hands it to its handler.
     """
 
-    def __init__(self, delay: float = 0.05, pause: float = 0.005):
+    def __init__(self, delay: float = 0.05, pause: float = 0.03):
         self.delay, self.pause = float(delay), float(pause)
         self._generation = 0
         #: tasks run since the last replace (for tests and benchmarks)

@@ -269,16 +269,19 @@ class MapExplorer(_DesignView):
         super().refresh()
         if not self.prepare:
             return
-        # in a kernel, while the user looks at this map: the ones a next change may ask for
-        IDLE.replace(functools.partial(prepare_map, d, m, self.step, self.n_theta) for d, m in self.next_maps())
+        # in a kernel, while the user looks at this map: the ones a next change may ask for, each in
+        # two short tasks (the loci, then the boundary): a change that comes in waits for one of them
+        IDLE.replace(task for d, m in self.next_maps()
+                     for task in (functools.partial(explorer_loci, d, m, self.step, self.n_theta),
+                                  functools.partial(prepare_map, d, m, self.step, self.n_theta)))
 
     def next_maps(self):
         """(design, mode) of the maps a user is likely to ask for next, likeliest first.
 
-        One more step of the design slider moved last, in the same direction; the design's
-        other modes, nearest first; one step of each design slider either way.  Designs the
-        sliders cannot reach or that are invalid are left out.  A generator: idle work takes
-        one at a time.
+        One more step of the design slider moved last, in the same direction; the two nearest
+        other modes; one step of each design slider either way; the design's other modes.
+        Designs the sliders cannot reach or that are invalid are left out.  A generator: idle
+        work takes one at a time.
         """
         values = self.values()
         try:
@@ -290,11 +293,13 @@ class MapExplorer(_DesignView):
         if self._last_step in steps:
             steps.remove(self._last_step)
             yield from self._stepped(values, *self._last_step)
-        modes = [m for m in design.architecture.modes if m != mode]
-        for m in sorted(modes, key=lambda m: (abs(m - mode), m)):
+        modes = sorted((m for m in design.architecture.modes if m != mode), key=lambda m: (abs(m - mode), m))
+        for m in modes[:2]:
             yield design, m
         for n, s in steps:
             yield from self._stepped(values, n, s)
+        for m in modes[2:]:
+            yield design, m
 
     def _stepped(self, values, name, sign):
         c = self._controls[name]
