@@ -159,6 +159,9 @@ def test_index_definitions_orders_and_agrees(defs20):
     assert R.top_overflow <= 1
     text = R.table()
     assert all(label in text for label, _ in DEFINITIONS.values())
+    lines = text.splitlines()  # a Markdown table: a row per definition and mode, then the paper's
+    assert len(lines) == 2 + len(R.rows) + 2 and lines[-1].startswith("| paper, Table 1")
+    assert "A_bar - paper" in lines[0] and "A_bar - paper" not in R.table(paper=None)
 
 
 def test_the_protocol_row_is_the_paper_protocol(defs20):

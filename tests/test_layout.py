@@ -6,7 +6,7 @@ The layers, lowest first (README, "The package"):
 
 A module may import its own layer and the layers below it, never one above; ``article``
 and ``explore`` are siblings and do not import each other.  The package root's utilities
-(``checks``, ``errors``, ``files``, ``checkout``, ``nbclean``, ``_version``, ``_moved``, ``jit``)
+(``checks``, ``errors``, ``files``, ``checkout``, ``nbclean``, ``_version``, ``_moved``, ``jit``, ``tables``)
 import nothing of prr3; ``reproduce`` runs the notebooks (``preflight`` checks a run first) and sits beside the article.
 """
 from __future__ import annotations
@@ -28,7 +28,7 @@ ROOT = PKG.parent
 LAYERS = ["arch", "engine", "motion", "analysis", "atlas", "plotting", "article", "explore", "cli"]
 RANK = {"arch": 1, "engine": 2, "motion": 3, "analysis": 4, "atlas": 5, "plotting": 6,
         "article": 7, "explore": 7, "reproduce": 7, "preflight": 6.5, "cli": 8}
-ROOT_UTILITIES = {"checks", "errors", "files", "checkout", "nbclean", "_version", "_moved", "jit"}
+ROOT_UTILITIES = {"checks", "errors", "files", "checkout", "nbclean", "_version", "_moved", "jit", "tables"}
 
 #: every name ``import prr3`` offered before the layout in layers (it must keep them all)
 PUBLIC_NAMES = sorted("""

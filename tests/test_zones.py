@@ -99,6 +99,11 @@ def test_study_on_the_paper_design():
             iy = np.searchsorted(st.loci.grid.y, ys)
             block = st.loci.value("K_bar", c.mode)[np.ix_(iy, ix)]
             assert np.isfinite(block).all() and block.mean() == pytest.approx(z.mean, abs=1e-12)
+    rows = st.table().splitlines()
+    assert st.caption() == "grid step 20 mm, rectangles of aspect <= 4"
+    assert len(rows) == 2 + len(st.comparisons) and rows[0].startswith("|   mode | matrix")
+    c = st.comparisons[0]
+    assert f"{c.square.mean:.4f}" in rows[2] and f"{c.margin:+.4f}" in rows[2]
     again = zone_study(design, modes=(1, 2), matrices=("K_bar",), sides=(80.0, 120.0), loci=st.loci)
     assert margin_change(st, again) == 0.0
     with pytest.raises(ValueError, match="whole number"):

@@ -266,26 +266,28 @@ class IndexDefinitions:
         return max(abs(g) for (m, n), g in self.gaps(key, paper).items() if n in matrices)
 
     def table(self, paper=PAPER_TABLE1) -> str:
-        """The side-by-side table: per definition and mode, the index of each matrix with (in brackets)
-        its change from the grid of twice the step, the grid, the nodes averaged over (of those
-        reachable) and, with ``paper`` (None: without), each entry's gap to the paper."""
-        head = f"{'definition':<42}{'mode':>4}  {'grid':>5}  " + "".join(f"{n:>18}" for n in MATRICES) + \
-            f"  {'nodes (A_bar)':>13}"
-        lines = [head + ("   value - paper: " + " ".join(f"{n:>6}" for n in MATRICES) if paper else "")]
+        """The side-by-side table (Markdown, :func:`prr3.tables.markdown_table`): per definition and
+        mode, the index of each matrix with (in brackets) its change from the grid of twice the step,
+        the grid, the nodes averaged over (of those reachable) and, with ``paper`` (None: without),
+        each entry's gap to the paper, then the paper's rows."""
+        from ..tables import markdown_table
+        with_paper = bool(paper) and any(m in paper for m in self.modes)
+        headers = ["definition", "mode", "grid (mm)", *MATRICES, "nodes (A_bar)"]
+        headers += [f"{n} - paper" for n in MATRICES] if with_paper else []
+        rows = []
         for r in self.rows:
-            cells = "".join(f"{r.values[n]:9.4f}" + (f" ({r.change(n):.4f})" if r.coarse is not None else " " * 9)
-                            for n in MATRICES)
-            line = f"{DEFINITIONS[r.key][0]:<42}{r.mode:>4}  {r.step:>2g} mm  {cells}  " \
-                   f"{r.n_positions['A_bar']:>6d}/{r.n_reachable:<6d}"
-            if paper and r.mode in paper:
-                line += "                  " + " ".join(f"{r.values[n] - paper[r.mode][n]:+.3f}" for n in MATRICES)
-            lines.append(line)
-        if paper:
-            for m in self.modes:
-                if m in paper:
-                    lines.append(f"{'paper, Table 1':<42}{m:>4}  {'':>5}  " +
-                                 "".join(f"{paper[m][n]:9.3f}" + " " * 9 for n in MATRICES))
-        return "\n".join(lines)
+            row = [DEFINITIONS[r.key][0], r.mode, f"{r.step:g}",
+                   *(f"{r.values[n]:.4f}" + (f" ({r.change(n):.4f})" if r.coarse is not None else "")
+                     for n in MATRICES),
+                   f"{r.n_positions['A_bar']}/{r.n_reachable}"]
+            if with_paper:
+                row += ([f"{r.values[n] - paper[r.mode][n]:+.3f}" for n in MATRICES] if r.mode in paper
+                        else [""] * len(MATRICES))
+            rows.append(row)
+        if with_paper:
+            rows += [["paper, Table 1", m, "", *(f"{paper[m][n]:.3f}" for n in MATRICES), "", "", "", ""]
+                     for m in self.modes if m in paper]
+        return markdown_table(rows, headers, align=("left",) + ("right",) * (len(headers) - 1))
 
 
 def _on_double_grid(v, step) -> np.ndarray:

@@ -119,19 +119,25 @@ class ZoneStudy:
         """``{(mode, matrix, area mm^2): rectangle mean - square mean}``."""
         return {(c.mode, c.matrix, c.area): c.margin for c in self.comparisons}
 
+    def caption(self) -> str:
+        """What :meth:`table` compares: the grid step and the rectangles' largest aspect."""
+        return f"grid step {self.step:g} mm, rectangles of aspect <= {self.max_aspect:g}"
+
     def table(self) -> str:
-        """A plain-text table, one line per comparison."""
-        lines = [f"grid step {self.step:g} mm, rectangles of aspect <= {self.max_aspect:g}",
-                 " mode  matrix  side (mm)  area (mm^2)   square mean   rectangle (W x H mm)  mean    margin"]
+        """A Markdown table (:func:`prr3.tables.markdown_table`), one row per comparison."""
+        from ..tables import markdown_table
+        rows = []
         for c in self.comparisons:
-            side = math.sqrt(c.area)
+            head = [c.mode, c.matrix, f"{math.sqrt(c.area):.0f}", f"{c.area:.0f}"]
             if c.square is None or c.rectangle is None:
-                lines.append(f" {c.mode:4d}  {c.matrix:6s}  {side:9.0f}  {c.area:11.0f}   no zone of this area fits")
+                rows.append(head + ["no zone of this area fits", "", "", ""])
                 continue
             r = c.rectangle
-            lines.append(f" {c.mode:4d}  {c.matrix:6s}  {side:9.0f}  {c.area:11.0f}   {c.square.mean:11.4f}   "
-                         f"{r.width:7.0f} x {r.height:<7.0f}      {r.mean:.4f}  {c.margin:+.4f}")
-        return "\n".join(lines)
+            rows.append(head + [f"{c.square.mean:.4f}", f"{r.width:.0f} x {r.height:.0f}", f"{r.mean:.4f}",
+                                f"{c.margin:+.4f}"])
+        return markdown_table(rows, ["mode", "matrix", "side (mm)", "area (mm^2)", "square mean",
+                                     "rectangle (W x H mm)", "rectangle mean", "margin"],
+                              align=("right", "left") + ("right",) * 6)
 
 
 def rectangle_shapes(nodes: int, max_aspect: float) -> list:
