@@ -15,7 +15,9 @@ executing a notebook, and the Image keeps no pyplot state.)
   A_bar, B, K_bar, det A and whether the pose is reachable.
 * :class:`MapExplorer` -- the isoconditioning map of a chosen matrix and mode
   at the current design (recomputed when the design changes, cached
-  otherwise), with the current position (x, y) marked.
+  otherwise), with the current position (x, y) marked.  In a kernel, the maps
+  a next change is likely to ask for are computed while the view is idle
+  (:meth:`MapExplorer.next_maps`, :mod:`prr3.explore.idle`).
 
 :func:`explorer` shows both, their common controls linked.  After each update
 the figure drawn, its PNG and the text shown are kept in ``.figure``, ``.png``
