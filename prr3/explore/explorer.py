@@ -167,7 +167,7 @@ def draw_pose(ax, design, x: float, y: float, theta: float, mode: int,
 
 
 _CACHE: OrderedDict = OrderedDict()
-_CACHE_SIZE = 32  # a live view prepares the designs one step away and the other modes (3-PRR: 14)
+_CACHE_SIZE = 32  # a live view prepares the designs one step away and the other modes (3-PRR: 13 maps)
 
 
 def explorer_loci(design, mode: int, step: float = EXPLORER_STEP,
