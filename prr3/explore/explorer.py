@@ -31,7 +31,7 @@ from ..motion.jacobians import inverse_conditions, jacobians
 from ..analysis.loci import Loci, position_grid
 from ..analysis.orientation import MATRICES, best_over_theta
 from ..plotting import draw_base, plot_loci, sign_label
-from ..plotting.lociplot import BOUNDARY_STEP, boundary_for_view
+from ..plotting.lociplot import BOUNDARY_STEP, MATRIX_LABELS, boundary_for_view
 from ..plotting.sketch import draw, label_pose
 
 __all__ = ["EXPLORER_STEP", "EXPLORER_N_THETA", "LIVE_BOUNDARY_STEP", "MATRIX_LABELS", "PoseReport", "pose_report",
@@ -45,9 +45,6 @@ EXPLORER_N_THETA = 36
 #: mm between the nodes the live map traces the workspace boundary on (figures: 2 mm); half the
 #: explorer's grid step, and a fifth of the boundary's cost on every redraw
 LIVE_BOUNDARY_STEP = 5.0
-
-#: How the matrices are written in titles (mathtext).
-MATRIX_LABELS = {"A_bar": r"$\bar{\mathbf{A}}$", "B": r"$\mathbf{B}$", "K_bar": r"$\bar{\mathbf{K}}$"}
 
 
 def _g(v, digits=6):

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..arch.design import Design
 from .placement import place_labels_clear, upright_clabels
-from .lociplot import LEVELS, _extend_one_ring, _inside_workspace, _zoom_box, true_boundary
+from .lociplot import LEVELS, MATRIX_LABELS, _extend_one_ring, _inside_workspace, _zoom_box, true_boundary
 from .poseplot import draw_base, sign_label
 
 __all__ = ["aspects_figure", "edge_peak_figure", "protocol_scan_figure"]
@@ -93,8 +93,7 @@ def aspects_figure(design: Design, grid, aspect_opt, matrix: str = "A_bar", leve
         ax.set_ylim(y0, y1)
         upright_clabels(ax, cs, keep=_inside_workspace(design), avoid_lines=True)
     axes[0].set_ylabel("y (mm)")
-    names = {"A_bar": "$\\bar{\\mathbf{A}}$", "B": "$\\mathbf{B}$", "K_bar": "$\\bar{\\mathbf{K}}$"}
-    fig.colorbar(cf, ax=list(axes), shrink=0.85, label=f"best $1/\\kappa$({names[matrix]}) in the aspect",
+    fig.colorbar(cf, ax=list(axes), shrink=0.85, label=f"best $1/\\kappa$({MATRIX_LABELS[matrix]}) in the aspect",
                  ticks=np.linspace(0, 1, 6))
     from matplotlib.patches import Patch
     fig.legend(handles=[Patch(facecolor="none", edgecolor="k", hatch="////", lw=0.0),

@@ -20,8 +20,11 @@ from ..arch.design import Design
 from .placement import upright_clabels
 from .poseplot import draw_base, sign_label
 
-__all__ = ["LEVELS", "true_boundary", "boundary_for_view", "plot_loci", "label_loci", "plot_region", "loci_figure",
-           "design_title"]
+__all__ = ["LEVELS", "MATRIX_LABELS", "true_boundary", "boundary_for_view", "plot_loci", "label_loci", "plot_region",
+           "loci_figure", "design_title"]
+
+#: How the matrices are written in titles and colour-bar labels (mathtext).
+MATRIX_LABELS = {"A_bar": r"$\bar{\mathbf{A}}$", "B": r"$\mathbf{B}$", "K_bar": r"$\bar{\mathbf{K}}$"}
 
 #: Default contour levels of 1/kappa for the isoconditioning maps.
 LEVELS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
@@ -289,7 +292,6 @@ def loci_figure(loci, matrix: str, modes=(1, 2), levels=LEVELS, title: str | Non
     fig, axes = plt.subplots(1, len(modes), figsize=(panel_size * len(modes) + 1.0, panel_size + 0.4),
                              sharex=True, sharey=True, squeeze=False, layout="constrained")
     axes = axes[0]
-    names = {"A_bar": "$\\bar{\\mathbf{A}}$", "B": "$\\mathbf{B}$", "K_bar": "$\\bar{\\mathbf{K}}$"}
     drawn = []
     for ax, mode in zip(axes, modes):
         drawn.append(plot_loci(ax, loci, matrix, mode, levels=levels, colorbar=False, mark_best=mark_best,
@@ -297,7 +299,8 @@ def loci_figure(loci, matrix: str, modes=(1, 2), levels=LEVELS, title: str | Non
     cf = drawn[-1][0]
     for ax in axes[1:]:
         ax.set_ylabel("")
-    fig.colorbar(cf, ax=list(axes), shrink=0.9, label=f"best $1/\\kappa$({names.get(matrix, matrix)}) over $\\theta$",
+    label = MATRIX_LABELS.get(matrix, matrix)
+    fig.colorbar(cf, ax=list(axes), shrink=0.9, label=f"best $1/\\kappa$({label}) over $\\theta$",
                  ticks=np.linspace(0, 1, 6))
     if title is not None:
         fig.suptitle(title)
