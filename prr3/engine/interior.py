@@ -39,7 +39,7 @@ _NOISE = 1e-7
 _BLOCK = 16
 _FLAGS = dict(cache=True, error_model="numpy")
 
-_BOUND = ("arcs_at", "trig_table", "fill", "eval_all", "eval_at", "refine")
+_BOUND = ("arcs_at", "arc_samples", "trig_table", "fill", "eval_all", "eval_at", "refine")
 _COMPILED: dict = {}
 
 
@@ -82,12 +82,7 @@ def interior_one(geo, phi, x, y, signs, n_theta, topv, topt, cnt, ths, EX, EY, S
             for j in range(nk):
                 ths[j] = -math.pi + j * dth
         else:
-            s = arcs[a, 0]
-            e = arcs[a, 1]
-            nk = max(9, int(math.ceil((e - s) / dth)) + 1)
-            for j in range(nk):
-                ths[j] = s + (e - s) * j / (nk - 1)
-            ths[nk - 1] = e
+            nk = arc_samples(arcs[a, 0], arcs[a, 1], dth, ths)  # noqa: F821
         trig_table(phi, ths, nk, EX, EY)  # noqa: F821
         fill(geo, x, y, EX, EY, nk, signs, SL, W, vals, flag)  # noqa: F821
         if not full:

@@ -255,6 +255,17 @@ def refine(geo, x, y, sg, w, ths, v, n, j, cyclic, best):
     return brent(geo, x, y, sg, w, lo, hi, ths[j], vj, hi, vn, lo, vp)
 
 
+@kernel(inline="always", **_FLAGS)
+def arc_samples(s, e, dth, ths):
+    """Sample the reachable arc [s, e] (rad) into ``ths``: at least 9 points, spacing at most ``dth``,
+    both ends exact.  Returns how many (the exact optimiser's and the interior scan's samples)."""
+    nk = max(9, int(math.ceil((e - s) / dth)) + 1)
+    for j in range(nk):
+        ths[j] = s + (e - s) * j / (nk - 1)
+    ths[nk - 1] = e
+    return nk
+
+
 @kernel(**_FLAGS)
 def optimum_one(geo, phi, x, y, signs, n_theta, exact, out, table, work, ths, EX, EY):
     """Fill out = (best, arg, edge), each (n_modes, 3), at one position; False if no theta
@@ -295,12 +306,7 @@ def optimum_one(geo, phi, x, y, signs, n_theta, exact, out, table, work, ths, EX
         scan(geo, x, y, signs, TH, n_theta, TEX, TEY, True, False, out, work)
         return True
     for k in range(arcs.shape[0]):
-        s = arcs[k, 0]
-        e = arcs[k, 1]
-        nk = max(9, int(math.ceil((e - s) / dth)) + 1)
-        for j in range(nk):
-            ths[j] = s + (e - s) * j / (nk - 1)
-        ths[nk - 1] = e
+        nk = arc_samples(arcs[k, 0], arcs[k, 1], dth, ths)
         trig_table(phi, ths, nk, EX, EY)
         scan(geo, x, y, signs, ths, nk, EX, EY, False, True, out, work)
     return True
