@@ -285,7 +285,8 @@ class IndexDefinitions:
                         else [""] * len(MATRICES))
             rows.append(row)
         if with_paper:
-            rows += [["paper, Table 1", m, "", *(f"{paper[m][n]:.3f}" for n in MATRICES), "", "", "", ""]
+            blank = [""] * (1 + len(MATRICES))  # the nodes and the gaps: none for the paper's rows
+            rows += [["paper, Table 1", m, "", *(f"{paper[m][n]:.3f}" for n in MATRICES), *blank]
                      for m in self.modes if m in paper]
         return markdown_table(rows, headers, align=("left",) + ("right",) * (len(headers) - 1))
 
